@@ -8,7 +8,10 @@ avc:
     rate_hz: 5000.0               # control loop rate
     telemetry_rate_hz: 50.0       # avc/telemetry and /diagnostics
     controller: velocity_fb_tone_ff   # thesis_pp | velocity_fb | velocity_fb_tone_ff
-    spindle_frequency_hz: 70.18   # known drill speed (4.4.2 measured; 83.3 nominal)
+    spindle_frequency_hz: 70.18   # drill speed when told (4.4.2 measured; 83.3 nominal)
+    spindle_source: estimated     # estimated: tracked from the accelerometer | told: spindle_frequency_hz
+    spindle:
+      band_hz: [45.0, 110.0]      # range the spindle fundamental may take
     engage_on_drill: true         # engage while tool_state.drill_on (avc/enable works too)
     sim_load_case: drilling       # sim mode load while engaged: drilling | sine | step | none
     sim_real_time_factor: 0.0     # sim pacing: 0 = as fast as possible, 1 = real time
@@ -21,22 +24,30 @@ avc:
       accel_noise_m_s2_rms: 0.1
       position_noise_m_rms: 1.0e-6
       latency_samples: 1
-    # Gains from the search of `acme-avc-compare` (5 kHz, home pose): printed by it each run.
+    # Gains: thesis_pp from the search of `acme-avc-compare` (5 kHz, home pose); velocity_fb from its
+    # robust search over the plant set (`acme-avc-compare --robust-tune`: best worst-case step case
+    # with the stroke held to 80 % on every plant).
     thesis_pp:
       kp_vib_kg: 2.4
       kp_pos_n_m: 300.0
     velocity_fb:
-      damping_n_s_m: 600.0
-      centring_n_m: 125.0
-      centring_damping_n_s_m: 12.5
-      highpass_hz: 12.8
+      damping_n_s_m: 375.0
+      centring_n_m: 400.0
+      centring_damping_n_s_m: 15.625
+      highpass_hz: 8.0
       stroke_rate_hz: 300.0
+      accel_highpass_hz: 2.0      # high-pass before the integrator: offsets, drift, gravity leave no force
+      centring_integral_n_m_s: 3000.0   # integral stroke centring (gravity on the moving mass when tilted)
+      integral_limit_n: 5.0       # anti-windup: largest force of the integral term
+      warmup_s: 0.3               # output ramped in while the high-pass settles on engaging
     tone_ff:
       harmonics: [1, 2, 3]
       convergence_s: [0.08, 0.25, 0.5]
       force_budget_rms_n: 21.5    # RMS force feedback + feedforward may use together (thermal 22.3)
       budget_window_s: 0.2        # averaging of the feedback's share of that budget
       delay_factor: 15.0          # convergence time >= 15 x the secondary path's group delay
+      leakage_s: 5.0              # weights nothing sustains fade with this time constant
+      design_set: robust          # gain schedule designed over the plant set (robust) or the model only (nominal)
     supervisor:
       ramp_s: 0.05
       growth_window_s: 0.05

@@ -16,7 +16,10 @@ import math
 
 import numpy as np
 
-__all__ = ['VcaRating', 'VcaLimits', 'ForceLimiter', 'end_stop_force', 'H2W_NCM01_19_050_2I']
+__all__ = ['VcaRating', 'VcaLimits', 'ForceLimiter', 'end_stop_force', 'damper_gravity_m_s2', 'H2W_NCM01_19_050_2I',
+           'STANDARD_GRAVITY_M_S2']
+
+STANDARD_GRAVITY_M_S2 = 9.80665
 
 
 @dataclass(frozen=True)
@@ -207,3 +210,17 @@ def end_stop_force(stroke_m, stroke_rate_m_s, rating):
         return 0.0
     force = rating.stop_stiffness_n_m * over + rating.stop_damping_n_s_m * stroke_rate_m_s * math.copysign(1.0, stroke_m)
     return -math.copysign(max(force, 0.0), stroke_m)
+
+
+def damper_gravity_m_s2(q, gravity_base_m_s2=(0.0, 0.0, -STANDARD_GRAVITY_M_S2)):
+    """Gravity along the damper axis (m/s^2, + along the axis) with the nose at joint vector ``q``.
+
+    The damper is bolted to the nose with its axis along {0} X at the home pose (the nose frame's
+    -y); the tilts turn it with the nose. ``gravity_base_m_s2`` is gravity in {0}, which depends on
+    how the panel is oriented (default: a horizontal panel, {0} z up). 10 deg of tilt A on a
+    horizontal panel gives 1.70 m/s^2.
+    """
+    from .structure.bodies import link_frames
+
+    axis = -link_frames(q)[4, :3, 1]
+    return float(np.dot(axis, np.asarray(gravity_base_m_s2, dtype=float)))

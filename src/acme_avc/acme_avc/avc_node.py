@@ -66,7 +66,8 @@ class AvcNode(Node):
 
     def _build_controller(self, settings):
         """The configured controller; every kind's gains are checked, so none in the file is unstable."""
-        return build_controllers(settings, self._plant)[settings.values['controller']]
+        kind = settings.values['controller']
+        return build_controllers(settings, self._plant, kinds=(kind,))[kind]
 
     # -- callbacks ----------------------------------------------------------------------------------
     def _tool_state_callback(self, msg):

@@ -223,6 +223,10 @@ class DamperPlant:
     sensors : SensorSpec
     streamed : bool
         Step the load response online and repeat the load record (see above).
+    gravity_axis_m_s2 : float
+        Gravity along the damper axis (+X), m/s^2 (g sin(tilt) with the nose tilted): a constant
+        force on the moving mass, and the accelerometer reads specific force, ``a - g_axis``. The
+        run starts at rest in the equilibrium it sets (the moving mass sagging on its suspension).
 
     Attributes
     ----------
@@ -240,8 +244,10 @@ class DamperPlant:
 
     fresh = True
 
-    def __init__(self, plant, load_n, limits, sensors, streamed=False):
+    def __init__(self, plant, load_n, limits, sensors, streamed=False, gravity_axis_m_s2=0.0):
         load_n = _as_load(load_n)
+        self.gravity_axis_m_s2 = float(gravity_axis_m_s2)
+        self._gravity_force_n = plant.rating.moving_mass_kg * self.gravity_axis_m_s2
         self.plant = plant
         self.limits = limits.check_against(plant.rating)
         # The stop force enters one sample late (explicitly): keep the contact's natural frequency
@@ -261,17 +267,22 @@ class DamperPlant:
         self._M[n, :n], self._M[n, n:] = plant.C[0], plant.D[0, :2]
         self._limiter = ForceLimiter(limits, plant.dt_s)
         self._sensors = sensors
+        eye = np.eye(n)
+        self._rest = np.linalg.solve(eye - plant.A, plant.B[:, 1] * self._gravity_force_n)
         self.reset()
 
     def reset(self):
-        """Back to rest at the start of the load record, cold coil, empty sensor delay lines."""
+        """Back to rest at the start of the load record, cold coil, sensors reading the rest state."""
         self._xu = np.zeros(self._n + 2)
+        self._xu[:self._n] = self._rest
         self._out = np.empty(self._n + 1)
         self._load_response.reset()
         self._limiter.reset()
-        self._accel_sensor = self._sensors.accelerometer()
-        self._position_sensor = self._sensors.position_sensor()
-        self.accel_m_s2 = self.accel_uncontrolled_m_s2 = self.stroke_m = self.force_n = 0.0
+        rest_stroke = float(self._rest[self._i_stroke])
+        self._accel_sensor = self._sensors.accelerometer(self.plant.dt_s, -self.gravity_axis_m_s2)
+        self._position_sensor = self._sensors.position_sensor(rest_stroke)
+        self.accel_m_s2 = self.accel_uncontrolled_m_s2 = self.force_n = 0.0
+        self.stroke_m = rest_stroke
         self.force_saturated = self.at_stop = False
 
     @property
@@ -303,12 +314,12 @@ class DamperPlant:
         stop = end_stop_force(s, s_rate, self.rating) if abs(s) > self.rating.stroke_m else 0.0
         f = self._limiter.limit(command_n)
         xu[n] = f
-        xu[n + 1] = stop
+        xu[n + 1] = stop + self._gravity_force_n
         out = self._out
         np.dot(self._M, xu, out=out)
         a = out[n] + a_uncontrolled
         xu[:n] = out[:n]
-        self._accel_sensor.sample(a)
+        self._accel_sensor.sample(a - self.gravity_axis_m_s2)
         self._position_sensor.sample(s)
         self.accel_m_s2, self.accel_uncontrolled_m_s2, self.stroke_m, self.force_n = a, a_uncontrolled, s, f
         self.force_saturated, self.at_stop = self._limiter.saturated, stop != 0.0
@@ -362,7 +373,7 @@ class _StreamedLoadResponse:
         return self._out[n], stroke, rate
 
 
-def simulate(plant, controller, load_n, limits=None, sensors=SensorSpec(), supervisor=None):
+def simulate(plant, controller, load_n, limits=None, sensors=SensorSpec(), supervisor=None, gravity_axis_m_s2=0.0):
     """Run the loop in lockstep with the plant over the whole load record.
 
     Parameters
@@ -377,15 +388,20 @@ def simulate(plant, controller, load_n, limits=None, sensors=SensorSpec(), super
     sensors : SensorSpec
     supervisor : Supervisor, optional
         Scales the command by its gain each sample (ramps off on a trip).
+    gravity_axis_m_s2 : float
+        Gravity along the damper axis (see :class:`DamperPlant`); told to the controller through
+        its ``set_gravity`` when it has one (the tilts come with ``joint_states``).
 
     Returns
     -------
     ClosedLoopResult
     """
     limits = limits or VcaLimits.from_rating(plant.rating)
-    damper = DamperPlant(plant, load_n, limits, sensors)
+    damper = DamperPlant(plant, load_n, limits, sensors, gravity_axis_m_s2=gravity_axis_m_s2)
     samples = damper.samples
     if controller is not None:
+        if hasattr(controller, 'set_gravity'):
+            controller.set_gravity(gravity_axis_m_s2)
         controller.reset()
     if supervisor is not None:
         supervisor.reset()

@@ -2,13 +2,16 @@
 
 Writes per case a PNG (nose X acceleration, its spectrum in the metric window, coil force and
 stroke, uncontrolled and per controller), prints the reductions beside the thesis' figures, the
-gap of each controller to the tonal bound, the limit use, the spindle drift study, and ends with
-ONE JSON line of those figures. The gains of the thesis controller and of the velocity feedback
-come from the gain search unless ``--no-tune`` (then from config/avc.yaml); the velocity
-feedback's finalists are re-run with the feedforward and the best of them kept.
+gap of each controller to the tonal bound, the limit use, the sine case swept over the spindle band
+(55-90 Hz in 1 % steps, no frequency told to any controller; ``avc_sweep.png``), and ends with
+ONE JSON line of those figures. The thesis P+P is searched (one gain set for the three cases as
+in the thesis, and per case, within the same limits and margins) unless ``--no-tune``; it also
+runs under the same feedforward (``thesis_pp_tone_ff``). The velocity feedback's gains are the
+configured ones, from the robust search over the plant set (``--robust-tune`` repeats it). No
+controller is told the spindle frequency (``spindle_source: estimated``).
 
-    acme-avc-compare                      # writes runs/avc/avc_<case>.png
-    acme-avc-compare --out docs/img       # the README figures
+    acme-avc-compare                      # writes runs/avc/avc_<case>.png and avc_sweep.png
+    acme-avc-compare --out docs/img       # the AVC document's figures
 """
 import argparse
 import json
@@ -19,15 +22,16 @@ import time
 import numpy as np
 
 from .cases import METRIC_WINDOW_S, THESIS_REDUCTIONS, thesis_cases
-from .comparison import (drift_study, run_cases, select_for_composite, tone_bounds, tune_thesis,
-                         tune_velocity_feedback, with_gains)
+from .comparison import (ROBUST_GRID, frequency_sweep, run_cases, run_one, sweep_frequencies, tone_bounds, tune_thesis,
+                         tune_velocity_feedback_robust, with_gains)
+from .controllers import ThesisController
+from .plant_set import DESIGN_SET, plant_set
 from .settings import build_controllers, build_plant, load_settings
-from .structure import loads
 from .tuning import prepare_cases
 
 _DEFAULT_CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config', 'avc.yaml')
-_LABELS = {'thesis_pp': 'thesis P+P (tuned)', 'velocity_fb': 'velocity feedback',
-           'velocity_fb_tone_ff': 'velocity fb + tone feedforward'}
+_LABELS = {'thesis_pp': 'thesis P+P (tuned)', 'thesis_pp_per_case': 'thesis P+P (tuned per case)', 'velocity_fb': 'velocity feedback',
+           'velocity_fb_tone_ff': 'velocity fb + tone feedforward', 'thesis_pp_tone_ff': 'thesis P+P + tone feedforward'}
 
 
 def _parser():
@@ -35,8 +39,13 @@ def _parser():
     parser.add_argument('--config', default=os.path.normpath(_DEFAULT_CONFIG), help='ROS params file (config/avc.yaml)')
     parser.add_argument('--out', default='runs/avc', help='directory for the PNG plots (default runs/avc)')
     parser.add_argument('--rate-hz', type=float, help='loop rate, overrides the config (Hz)')
-    parser.add_argument('--no-tune', action='store_true', help='use the configured gains instead of searching')
+    parser.add_argument('--no-tune', action='store_true',
+                        help="use the configured thesis P+P gains instead of searching them (one set and per case)")
+    parser.add_argument('--robust-tune', action='store_true',
+                        help='search the velocity feedback over the plant set (several minutes) instead of the configured gains')
     parser.add_argument('--no-plots', action='store_true', help='skip the PNG files')
+    parser.add_argument('--sweep-step', type=float, default=0.01,
+                        help='relative step of the 55-90 Hz sine sweep (default 0.01; 0 skips the sweep)')
     return parser
 
 
@@ -84,6 +93,32 @@ def _plot(out_dir, run, outcomes, dt_s):
     return path
 
 
+def _plot_sweep(out_dir, sweep, names):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    f = [row['frequency_hz'] for row in sweep]
+    fig, ax = plt.subplots(figsize=(10, 5))
+    ax.plot(f, [100 * row['bound'] for row in sweep], color='0.5', ls='--', label='steady tonal bound')
+    for n in names:
+        ax.plot(f, [100 * row[n] for row in sweep], marker='.', lw=1, label=_LABELS.get(n, n))
+        broken = [(row['frequency_hz'], 100 * row[n]) for row in sweep if not row[n + '_ok']]
+        if broken:
+            ax.plot(*zip(*broken), 'kx', ms=6)
+    ax.axhline(0.0, color='k', lw=0.8)
+    ax.axhline(40.0, color='r', lw=0.6, ls=':')
+    ax.set(title='45 N sine, no spindle frequency told: reduction against frequency (x = a limit broken)',
+           xlabel='spindle frequency [Hz]', ylabel='reduction [%]', ylim=(-50, 100))
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    path = os.path.join(out_dir, 'avc_sweep.png')
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
 def main(argv=None):
     """Entry point of ``acme-avc-compare``."""
     args = _parser().parse_args(argv)
@@ -97,22 +132,42 @@ def main(argv=None):
           f'from the load onset; limits {limits.peak_force_n} N peak, {limits.continuous_force_n} N RMS over '
           f'{limits.thermal_window_s} s, +-{1e3 * limits.stroke_m:.1f} mm')
     tuned = {}
+    if args.robust_tune:
+        fixed = {name: settings.values[f'velocity_fb.{name}']
+                 for name in ('accel_highpass_hz', 'centring_integral_n_m_s', 'integral_limit_n', 'warmup_s')}
+        velocity_best, velocity_scores = tune_velocity_feedback_robust(plant_set(settings.dt_s, DESIGN_SET), limits,
+                                                                      fixed=fixed)
+        settings = with_gains(settings, 'velocity_fb', {k: velocity_best.params[k] for k in ROBUST_GRID})
+        tuned['velocity_fb'] = velocity_best.params
+        print(f'robust gain search velocity_fb over {len(DESIGN_SET)} plants: {len(velocity_scores)} sets, '
+              f'{sum(s.feasible for s in velocity_scores)} within the limits on every plant; worst step case '
+              f'{100 * min(velocity_best.reductions.values()):.1f} % with '
+              + ', '.join(f'{k} = {velocity_best.params[k]:.4g}' for k in ROBUST_GRID))
+    per_case = {}
     if not args.no_tune:
         thesis_best, thesis_scores = tune_thesis(plant, runs, limits)
-        velocity_best, velocity_scores = tune_velocity_feedback(plant, runs, limits)
-        velocity_best = select_for_composite(plant, velocity_scores, runs[0], settings)
-        settings = with_gains(with_gains(settings, 'thesis_pp', thesis_best.params), 'velocity_fb', velocity_best.params)
-        tuned = {'thesis_pp': thesis_best.params, 'velocity_fb': velocity_best.params}
-        for name, best, scores in (('thesis_pp', thesis_best, thesis_scores), ('velocity_fb', velocity_best, velocity_scores)):
-            feasible = sum(s.feasible for s in scores)
-            print(f'gain search {name}: {len(scores)} sets, {feasible} stable and within the limits; best '
-                  + ', '.join(f'{k} = {v:.4g}' for k, v in best.params.items()))
+        settings = with_gains(settings, 'thesis_pp', thesis_best.params)
+        tuned['thesis_pp'] = thesis_best.params
+        print(f'gain search thesis_pp (one set for the three cases, as in the thesis): {len(thesis_scores)} sets, '
+              f'{sum(s.feasible for s in thesis_scores)} stable and within the limits; best '
+              + ', '.join(f'{k} = {v:.4g}' for k, v in thesis_best.params.items()))
+        for run in runs:
+            best, _ = tune_thesis(plant, [run], limits)
+            per_case[run.case.name] = ThesisController(**best.params)
+            tuned[f'thesis_pp_{run.case.name}'] = best.params
+        print('gain search thesis_pp per case (the fair comparison): ' + '; '.join(
+            f'{case} {tuned["thesis_pp_" + case]}' for case in per_case))
     controllers = build_controllers(settings, plant)
     outcomes = run_cases(plant, controllers, runs, settings)
+    for run in runs:
+        if per_case:
+            outcomes[run.case.name]['thesis_pp_per_case'] = run_one(plant, per_case[run.case.name], run, settings,
+                                                                    'thesis_pp_per_case')
     steady, window = tone_bounds(plant, runs, settings)
-    drift = drift_study(plant, controllers, settings, extra_hz=(loads.SPINDLE_NOMINAL_HZ,))
+    sweep = frequency_sweep(plant, controllers, settings, sweep_frequencies(step=args.sweep_step)) if args.sweep_step else []
+    sweep_names = list(controllers)
 
-    names = list(controllers)
+    names = list(outcomes[runs[0].case.name])
     print('\nreduction of nose X acceleration RMS (with / without damper control)')
     print(f'{"case":<10}{"thesis":>8}' + ''.join(f'{n:>22}' for n in names))
     for run in runs:
@@ -133,15 +188,23 @@ def main(argv=None):
             o = outcomes[run.case.name][n]
             print(f'  {run.case.name:<9}{n:<22}{o.peak_force_n:7.1f} {o.thermal_rms_n:6.1f} {1e3 * o.max_stroke_m:6.2f} '
                   f'{o.stop_samples:6d} {o.saturated_samples:6d}  {"ok" if o.within_limits(limits) else "LIMIT"}')
-    print('\nspindle drift, sine case (reduction %; tracked = feedforward told the true frequency)')
-    keys = [k for k in drift[0] if k not in ('frequency_hz', 'drift')]
-    print(f'{"f [Hz]":>8}{"drift":>8}' + ''.join(f'{k:>30}' for k in keys))
-    for row in drift:
-        print(f'{row["frequency_hz"]:8.2f}{100 * row["drift"]:7.1f}%' + ''.join(f'{100 * row[k]:29.1f}%' for k in keys))
+    if sweep:
+        print('\n45 N sine swept over the spindle band, no frequency told (reduction %, * = a limit broken)')
+        print(f'{"f [Hz]":>8}{"bound":>8}' + ''.join(f'{n:>22}' for n in sweep_names))
+        for row in sweep:
+            print(f'{row["frequency_hz"]:8.2f}{100 * row["bound"]:7.1f}%' + ''.join(
+                f'{100 * row[n]:>20.1f}%{" " if row[n + "_ok"] else "*"}' for n in sweep_names))
+        for n in sweep_names:
+            worst = min(sweep, key=lambda row: row[n])
+            broken = sum(not row[n + '_ok'] for row in sweep)
+            print(f'  {n:<22} worst {100 * worst[n]:6.1f} % at {worst["frequency_hz"]:.2f} Hz, limits broken at '
+                  f'{broken} of {len(sweep)} frequencies')
     paths = []
     if not args.no_plots:
         os.makedirs(args.out, exist_ok=True)
         paths = [_plot(args.out, run, outcomes[run.case.name], plant.dt_s) for run in runs]
+        if sweep:
+            paths.append(_plot_sweep(args.out, sweep, sweep_names))
         print('\nplots: ' + ', '.join(paths))
     print(f'({time.perf_counter() - started:.1f} s)')
     figures = {
@@ -159,8 +222,9 @@ def main(argv=None):
                           for run in runs},
         'thermal_rms_n': {run.case.name: {n: round(outcomes[run.case.name][n].thermal_rms_n, 2) for n in names}
                           for run in runs},
-        'drift_sine_pct': [{k: round(100 * v, 2) if k != 'frequency_hz' else round(v, 2) for k, v in row.items()}
-                           for row in drift],
+        'sweep_sine_pct': [{k: (round(v, 2) if k == 'frequency_hz' else v if isinstance(v, bool) else round(100 * v, 2))
+                            for k, v in row.items()} for row in sweep],
+        'sweep_worst_pct': {n: round(100 * min(row[n] for row in sweep), 2) for n in sweep_names} if sweep else {},
         'tuned_gains': tuned,
     }
     print(json.dumps(figures))

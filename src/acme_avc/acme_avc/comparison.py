@@ -2,29 +2,34 @@
 
 Pure core behind ``acme-avc-compare``: gain searches for the linear controllers, nonlinear
 lockstep runs (noise, latency, limiter, end stops) of each controller on each case, the gap of
-each to the tonal bound, and the sine case with the spindle frequency off by up to +-15 %.
+each to the tonal bound, and the sine case swept over the spindle band with no frequency told.
 """
 from dataclasses import dataclass, replace
+import itertools
+import math
 
 import numpy as np
 
-from .cases import LoadCase, reduction
+from .cases import LoadCase, reduction, thesis_cases
 from .closed_loop import simulate
-from .controllers import CompositeController, ThesisController, VelocityFeedbackController
+from .controllers import ThesisController, VelocityFeedbackController
 from .settings import build_controllers
 from .tonal_bound import steady_tone_bound, window_bound
-from .tuning import grid_search, prepare_cases, sliding_rms
+from .tuning import DESIGN_MARGINS, LinearScore, grid_search, prepare_cases, score_linear, sliding_rms
 
-__all__ = ['Outcome', 'tune_thesis', 'tune_velocity_feedback', 'run_one', 'run_cases', 'tone_bounds', 'drift_study',
-           'with_gains', 'select_for_composite',
-           'THESIS_GRID', 'VELOCITY_GRID', 'DRIFT_FRACTIONS']
+__all__ = ['Outcome', 'tune_thesis', 'tune_velocity_feedback', 'tune_velocity_feedback_robust', 'run_one', 'run_cases', 'tone_bounds', 'frequency_sweep',
+           'sweep_frequencies',
+           'with_gains',
+           'THESIS_GRID', 'VELOCITY_GRID', 'ROBUST_GRID']
 
 #: Coarse grid of the thesis controller's search (refined twice around the best).
 THESIS_GRID = {'kp_vib_kg': [-1.0, -0.3, 0.3, 1.0, 2.0, 3.0, 5.0], 'kp_pos_n_m': [0.0, 300.0, 1000.0, 2000.0]}
 #: Coarse grid of the velocity feedback's search.
 VELOCITY_GRID = {'damping_n_s_m': [400.0, 600.0, 900.0], 'centring_n_m': [100.0, 1000.0],
                  'centring_damping_n_s_m': [10.0, 25.0], 'highpass_hz': [5.0, 10.0, 16.0]}
-DRIFT_FRACTIONS = (-0.15, -0.075, 0.0, 0.075, 0.15)
+#: Coarse grid of the robust (plant-set) search.
+ROBUST_GRID = {'damping_n_s_m': [300.0, 450.0, 600.0], 'centring_n_m': [125.0, 500.0, 1500.0],
+               'centring_damping_n_s_m': [12.5, 25.0], 'highpass_hz': [8.0, 12.8]}
 
 
 @dataclass
@@ -52,33 +57,93 @@ def tune_thesis(plant, runs, limits, grid=THESIS_GRID, refine_steps=2):
     return grid_search(plant, ThesisController, grid, runs, limits, refine_steps=refine_steps)
 
 
-def tune_velocity_feedback(plant, runs, limits, stroke_rate_hz=300.0, grid=VELOCITY_GRID, refine_steps=2):
-    """Gain search of the velocity feedback on the step case (the tone is left to the feedforward)."""
+def tune_velocity_feedback(plant, runs, limits, stroke_rate_hz=300.0, grid=VELOCITY_GRID, refine_steps=2, fixed=None):
+    """Gain search of the velocity feedback on the step case (the tone is left to the feedforward).
+
+    ``fixed``: the DC path's settings held during the search (accel_highpass_hz,
+    centring_integral_n_m_s, integral_limit_n), as configured."""
+    fixed = dict(fixed or {})
+
     def factory(damping_n_s_m, centring_n_m, centring_damping_n_s_m, highpass_hz):
         return VelocityFeedbackController(damping_n_s_m, centring_n_m, centring_damping_n_s_m, highpass_hz,
-                                          stroke_rate_hz, plant.dt_s)
+                                          stroke_rate_hz, plant.dt_s, **fixed)
     step_runs = [run for run in runs if run.case.name == 'step']
     return grid_search(plant, factory, grid, step_runs, limits, refine_steps=refine_steps,
                        refine_factors=(0.8, 1.0, 1.25), objective_cases=('step',))
 
 
-def select_for_composite(plant, scores, run, settings, finalists=8):
-    """Among the best feasible velocity-feedback gain sets, the one that does best with the feedforward.
+def tune_velocity_feedback_robust(plants, limits, stroke_rate_hz=300.0, grid=ROBUST_GRID, refine_steps=1,
+                                  fixed=None, stroke_margin=0.8):
+    """Gain search of the velocity feedback against a set of plants: the best worst case.
 
-    The linear search scores the feedback alone; the tone feedforward reacts a little to the
-    step's ringing, by an amount that depends on the feedback. The ``finalists`` best feasible
-    sets are therefore run (nonlinear, noise, limits) with the feedforward on ``run`` (the step
-    case) and the best that stays off the end stops is returned as a LinearScore.
+    Each gain set is scored on the linear loop of every plant on the step case (the tone is left
+    to the feedforward); it is feasible only if it is stable and within the design margins on
+    every plant, with the stroke held to ``stroke_margin`` of the limit (room for an
+    accelerometer offset, a tilt, and the plants between those of the set). The objective is the
+    smallest step reduction over the set. Why this method: the controller is a handful of physical
+    gains (damping, centring, their filters) whose effect on stroke and force is direct; a minimax
+    search over the set keeps that structure and meets the stroke and thermal limits as hard
+    constraints on every plant, where an H-infinity or LQG design would need them turned into
+    weights and would hand back a high-order controller the feedforward's schedule then has to be
+    designed around.
+
+    Parameters
+    ----------
+    plants : list of (name, CoupledPlant)
+    limits : VcaLimits
+    fixed : dict, optional
+        The DC path's settings held during the search.
+
+    Returns
+    -------
+    best : LinearScore
+        With ``reductions`` holding the step reduction per plant name.
+    scores : list of LinearScore
     """
-    ranked = sorted((s for s in scores if s.feasible), key=lambda s: s.objective, reverse=True)[:finalists]
-    best, best_reduction = ranked[0], -np.inf
-    for score in ranked:
-        trial = with_gains(settings, 'velocity_fb', score.params)
-        composite = build_controllers(trial, plant, kinds=('velocity_fb_tone_ff',))['velocity_fb_tone_ff']
-        outcome = run_one(plant, composite, run, trial)
-        if outcome.within_limits(trial.limits) and outcome.reduction > best_reduction:
-            best, best_reduction = score, outcome.reduction
-    return best
+    fixed = dict(fixed or {})
+    runs = {name: [run for run in prepare_cases(plant, thesis_cases()) if run.case.name == 'step']
+            for name, plant in plants}
+    margins = dict(DESIGN_MARGINS, stroke=stroke_margin)
+    names = list(grid)
+    scores, seen = [], set()
+
+    def score(values):
+        key = tuple(round(float(v), 9) for v in values)
+        if key in seen:
+            return
+        seen.add(key)
+        params = dict(zip(names, values))
+        worst = LinearScore(params, 0.0, feasible=True)
+        for name, plant in plants:
+            controller = VelocityFeedbackController(params['damping_n_s_m'], params['centring_n_m'],
+                                                    params['centring_damping_n_s_m'], params['highpass_hz'],
+                                                    stroke_rate_hz, plant.dt_s, **fixed)
+            one = score_linear(plant, controller, runs[name], limits, margins=margins)
+            worst.params = controller.params()
+            worst.reductions[name] = one.reductions.get('step', -np.inf)
+            worst.stroke_m = max(worst.stroke_m if worst.stroke_m == worst.stroke_m else 0.0, one.stroke_m)
+            if not one.feasible:
+                worst.feasible, worst.why = False, f'{name}: {one.why}'
+                break
+        worst.objective_cases = None
+        scores.append(worst)
+
+    for values in itertools.product(*(grid[name] for name in names)):
+        score(values)
+    for _ in range(refine_steps):
+        best = max(scores, key=_worst_case)
+        if not best.feasible:
+            break
+        for factors in itertools.product((0.8, 1.0, 1.25), repeat=len(names)):
+            score([best.params[name] * f for name, f in zip(names, factors)])
+    best = max(scores, key=_worst_case)
+    if not best.feasible:
+        raise ValueError('no velocity-feedback gain set is stable and within the limits on every plant of the set')
+    return best, scores
+
+
+def _worst_case(score):
+    return min(score.reductions.values()) if score.feasible else -np.inf
 
 
 def run_one(plant, controller, run, settings, name=None):
@@ -106,37 +171,32 @@ def tone_bounds(plant, runs, settings):
     return steady, window_bound(plant, run, settings.limits)
 
 
-def drift_study(plant, controllers, settings, fractions=DRIFT_FRACTIONS, extra_hz=()):
-    """The sine case with the spindle off its nominal frequency by each fraction.
-
-    The composite controller runs twice: ``tracked`` (its reference follows the true spindle
-    frequency, as from the drill's speed signal, and its secondary path is re-read from the model),
-    and ``untracked`` (left at the configured frequency).
+def frequency_sweep(plant, controllers, settings, frequencies_hz, duration_s=3.5):
+    """The 45 N sine case at each frequency, no frequency told to any controller.
 
     Returns
     -------
     list of dict
-        One row per frequency: frequency_hz, drift, bound (steady), and a reduction per controller.
+        One row per frequency: frequency_hz, bound (steady tonal bound), and per controller its
+        reduction and whether it stayed within the limits (``<name>_ok``).
     """
-    nominal = settings.values['spindle_frequency_hz']
     rows = []
-    frequencies = [(nominal * (1.0 + f), f) for f in fractions] + [(hz, hz / nominal - 1.0) for hz in extra_hz]
-    for frequency, drift in frequencies:
-        case = LoadCase('sine', f'45 N sine at {frequency:.2f} Hz', 0.5, 3.5, frequency)
+    for frequency in frequencies_hz:
+        case = LoadCase('sine', f'45 N sine at {frequency:.2f} Hz', 0.5, duration_s, frequency)
         run = prepare_cases(plant, [case])[0]
-        row = {'frequency_hz': frequency, 'drift': drift,
+        row = {'frequency_hz': float(frequency),
                'bound': steady_tone_bound(45.0, frequency, plant.rating, settings.limits).reduction}
         for name, controller in controllers.items():
-            if isinstance(controller, CompositeController):
-                controller.feedforward.set_frequency(nominal)
-                row[f'{name}_untracked'] = run_one(plant, controller, run, settings).reduction
-                controller.feedforward.set_frequency(frequency)
-                row[f'{name}_tracked'] = run_one(plant, controller, run, settings).reduction
-                controller.feedforward.set_frequency(nominal)
-            else:
-                row[name] = run_one(plant, controller, run, settings).reduction
+            outcome = run_one(plant, controller, run, settings)
+            row[name], row[f'{name}_ok'] = outcome.reduction, outcome.within_limits(settings.limits)
         rows.append(row)
     return rows
+
+
+def sweep_frequencies(low_hz=55.0, high_hz=90.0, step=0.01):
+    """``low_hz`` to ``high_hz`` in relative steps of ``step`` (1 %: 48 frequencies from 55 to 90 Hz)."""
+    count = int(math.floor(math.log(high_hz / low_hz) / math.log(1.0 + step) + 1e-9)) + 1
+    return [low_hz * (1.0 + step) ** i for i in range(count)]
 
 
 def with_gains(settings, group, params):

@@ -18,7 +18,10 @@ import yaml
 from .actuator import H2W_NCM01_19_050_2I, VcaLimits
 from .closed_loop import CoupledPlant, UnstableLoopError, linear_loop
 from .controllers import CONTROLLER_KINDS, build_controller
+from .feedforward_design import SecondaryPath, design_schedule
+from .plant_set import DESIGN_SET, plant_set
 from .sensors import SensorSpec
+from .spindle import SpindleTracker
 from .structure import StructuralModel
 from .supervisor import SupervisorSettings
 
@@ -32,6 +35,8 @@ DEFAULTS = {
     'telemetry_rate_hz': 50.0,
     'controller': 'velocity_fb_tone_ff',
     'spindle_frequency_hz': 70.18,
+    'spindle_source': 'estimated',
+    'spindle.band_hz': [45.0, 110.0],
     'sim_load_case': 'drilling',
     'sim_real_time_factor': 0.0,
     'engage_on_drill': True,
@@ -44,16 +49,22 @@ DEFAULTS = {
     'sensors.latency_samples': 1,
     'thesis_pp.kp_vib_kg': 2.4,
     'thesis_pp.kp_pos_n_m': 300.0,
-    'velocity_fb.damping_n_s_m': 600.0,
-    'velocity_fb.centring_n_m': 125.0,
-    'velocity_fb.centring_damping_n_s_m': 12.5,
-    'velocity_fb.highpass_hz': 12.8,
+    'velocity_fb.damping_n_s_m': 375.0,
+    'velocity_fb.centring_n_m': 400.0,
+    'velocity_fb.centring_damping_n_s_m': 15.625,
+    'velocity_fb.highpass_hz': 8.0,
     'velocity_fb.stroke_rate_hz': 300.0,
+    'velocity_fb.accel_highpass_hz': 2.0,
+    'velocity_fb.centring_integral_n_m_s': 3000.0,
+    'velocity_fb.integral_limit_n': 5.0,
+    'velocity_fb.warmup_s': 0.3,
     'tone_ff.convergence_s': [0.08, 0.25, 0.5],
     'tone_ff.force_budget_rms_n': 21.5,
     'tone_ff.delay_factor': 15.0,
     'tone_ff.budget_window_s': 0.2,
     'tone_ff.harmonics': [1, 2, 3],
+    'tone_ff.leakage_s': 5.0,
+    'tone_ff.design_set': 'robust',
     'supervisor.ramp_s': 0.05,
     'supervisor.growth_window_s': 0.05,
     'supervisor.growth_ratio': 1.5,
@@ -67,6 +78,8 @@ DEFAULTS = {
 
 _MODES = ('sim', 'live')
 _SIM_CASES = ('drilling', 'sine', 'step', 'none')
+_SPINDLE_SOURCES = ('estimated', 'told')
+_DESIGN_SETS = ('robust', 'nominal')
 
 
 def _group(flat, prefix):
@@ -118,6 +131,13 @@ class AvcSettings:
             raise ValueError(f'mode: one of {_MODES} expected, got {v["mode"]!r}')
         if v['controller'] not in CONTROLLER_KINDS:
             raise ValueError(f'controller: one of {CONTROLLER_KINDS} expected, got {v["controller"]!r}')
+        if v['spindle_source'] not in _SPINDLE_SOURCES:
+            raise ValueError(f'spindle_source: one of {_SPINDLE_SOURCES} expected, got {v["spindle_source"]!r}')
+        if v['tone_ff.design_set'] not in _DESIGN_SETS:
+            raise ValueError(f'tone_ff.design_set: one of {_DESIGN_SETS} expected, got {v["tone_ff.design_set"]!r}')
+        band = v['spindle.band_hz']
+        if len(band) != 2 or not all(isinstance(f, (int, float)) for f in band) or not 1.0 <= band[0] < band[1] <= 400.0:
+            raise ValueError(f'spindle.band_hz: [low, high] with 1 <= low < high <= 400 Hz expected, got {band!r}')
         if v['sim_load_case'] not in _SIM_CASES:
             raise ValueError(f'sim_load_case: one of {_SIM_CASES} expected, got {v["sim_load_case"]!r}')
         for name, low, high in (('rate_hz', 500.0, 50000.0), ('telemetry_rate_hz', 1.0, 1000.0),
@@ -154,13 +174,18 @@ class AvcSettings:
         return SupervisorSettings(**_group(self.values, 'supervisor'))
 
     def gains(self, kind):
-        """Gains mapping of a controller kind (feedforward settings included for the composite)."""
-        if kind == 'thesis_pp':
-            return _group(self.values, 'thesis_pp')
-        gains = _group(self.values, 'velocity_fb')
-        if kind == 'velocity_fb_tone_ff':
+        """Gains mapping of a controller kind (feedforward settings included for a composite)."""
+        gains = _group(self.values, 'thesis_pp' if kind.startswith('thesis_pp') else 'velocity_fb')
+        if kind.endswith('_tone_ff'):
             gains.update(_group(self.values, 'tone_ff'))
+            del gains['design_set']
         return gains
+
+    def tracker(self):
+        """A SpindleTracker over the configured band, or None when the frequency is told."""
+        if self.values['spindle_source'] == 'told':
+            return None
+        return SpindleTracker(self.dt_s, tuple(self.values['spindle.band_hz']))
 
 
 def load_settings(path, overrides=None):
@@ -208,13 +233,30 @@ def check_stability(plant, controller, latency_samples):
 
 
 def secondary_path(plant, feedback, latency_samples):
-    """Force command -> measured acceleration through the feedback loop, as a function of frequency (Hz)."""
-    loop = check_stability(plant, feedback, latency_samples)
-    return lambda frequency_hz: complex(loop.frequency_response(frequency_hz, 3, 3)[0])
+    """Force command -> measured acceleration through the feedback loop, tabulated (callable in Hz)."""
+    return SecondaryPath(check_stability(plant, feedback, latency_samples))
 
 
-def build_controllers(settings, plant, kinds=CONTROLLER_KINDS):
+_DESIGN_PLANTS = {}
+
+
+def design_plants(settings, plant):
+    """The plants the feedforward's schedule is designed against: ``plant`` and, for the 'robust'
+    design set, the variants of :data:`~acme_avc.plant_set.DESIGN_SET` (cached per loop rate)."""
+    if settings.values['tone_ff.design_set'] == 'nominal':
+        return [plant]
+    key = settings.dt_s
+    if key not in _DESIGN_PLANTS:
+        _DESIGN_PLANTS[key] = [p for _, p in plant_set(settings.dt_s, DESIGN_SET)]
+    return [plant] + _DESIGN_PLANTS[key][1:]
+
+
+def build_controllers(settings, plant, kinds=CONTROLLER_KINDS, plants=None):
     """Each requested controller kind from the settings, each checked for stability on ``plant``.
+
+    A feedforward gets the secondary path of ``plant`` closed with its feedback, the spindle
+    tracker (unless the frequency is told) and a gain schedule designed over ``plants`` (default
+    :func:`design_plants`).
 
     Raises
     ------
@@ -225,13 +267,19 @@ def build_controllers(settings, plant, kinds=CONTROLLER_KINDS):
     """
     latency = settings.sensors.latency_samples
     controllers = {}
+    told = settings.values['spindle_frequency_hz'] if settings.values['spindle_source'] == 'told' else None
     for kind in kinds:
         gains = settings.gains(kind)
-        path = None
-        if kind == 'velocity_fb_tone_ff':
-            feedback = build_controller('velocity_fb', gains, settings.dt_s)
+        if kind.endswith('_tone_ff'):
+            feedback = build_controller(kind[:-len('_tone_ff')], gains, settings.dt_s)
             path = secondary_path(plant, feedback, latency)
-        controller = build_controller(kind, gains, settings.dt_s, path, settings.values['spindle_frequency_hz'])
+            controller = build_controller(kind, gains, settings.dt_s, path, told, settings.tracker(),
+                                          settings.limits.stroke_m, settings.limits.thermal_window_s)
+            controller.feedforward.schedule = design_schedule(
+                controller.feedforward, controller.feedback, plants or design_plants(settings, plant), latency)
+            controller.reset()
+        else:
+            controller = build_controller(kind, gains, settings.dt_s)
         check_stability(plant, controller, latency)
         controllers[kind] = controller
     return controllers
