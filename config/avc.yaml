@@ -10,6 +10,12 @@ avc:
     controller: velocity_fb_tone_ff   # thesis_pp | velocity_fb | velocity_fb_tone_ff
     spindle_frequency_hz: 70.18   # known drill speed (4.4.2 measured; 83.3 nominal)
     engage_on_drill: true         # engage while tool_state.drill_on (avc/enable works too)
+    live:                         # mode: live: the loop in a process of its own (docs/avc-live.md)
+      cpu: -1                     # core it is pinned to: -1 = the first isolated core, else the last
+      priority: 80                # SCHED_FIFO priority 1..99 (0: SCHED_OTHER); warns where refused
+      spin_s: 1.0e-4              # spin on the clock this long before each deadline (sleep before)
+      stall_periods: 20           # no period for this long: amplifier off, loop killed, fault latched
+      start_timeout_s: 60.0       # the loop process must run this long after the node starts
     sim_load_case: drilling       # sim mode load while engaged: drilling | sine | step | none
     sim_real_time_factor: 0.0     # sim pacing: 0 = as fast as possible, 1 = real time
     limits:

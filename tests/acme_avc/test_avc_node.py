@@ -1,5 +1,8 @@
 """The avc node through real rclpy: telemetry arrives, engagement follows avc/enable and drill_on,
-and unstable gains are refused with the reason (at start-up and as a parameter change)."""
+unstable gains are refused with the reason (at start-up and as a parameter change), and in live
+mode the loop process's death disables the amplifier until avc/enable restarts it."""
+import os
+import signal
 import threading
 
 import pytest
@@ -7,6 +10,7 @@ import rclpy
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
 from std_srvs.srv import SetBool
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
 from acme_msgs_py.msg import AvcTelemetry, ToolState
 from acme_avc.avc_node import AvcNode
@@ -100,3 +104,41 @@ def test_limit_beyond_rating_refused_at_start(graph):
     with pytest.raises(ValueError, match='limits.continuous_force_n = 30.0 is beyond the actuator rating 22.3'):
         AvcNode(namespace=NAMESPACE, context=context,
                 parameter_overrides=FAST + [Parameter('limits.continuous_force_n', value=30.0)])
+
+
+def _call(client, data):
+    reply = client.call_async(SetBool.Request(data=data))
+    done = threading.Event()
+    reply.add_done_callback(lambda _: done.set())
+    assert done.wait(10.0)
+    return reply.result()
+
+
+def test_live_mode_runs_the_loop_process_and_latches_its_death(graph):
+    context, add, spinner = graph
+    live = [Parameter('mode', value='live'), Parameter('rate_hz', value=5000.0), Parameter('sim_load_case', value='sine')]
+    avc = add(AvcNode(namespace=NAMESPACE, context=context, parameter_overrides=live))
+    probe = add(rclpy.create_node('avc_probe', namespace=NAMESPACE, context=context))
+    messages, arrived, errors = [], threading.Event(), []
+
+    def on_telemetry(msg):
+        messages.append(msg)
+        arrived.set()
+
+    probe.create_subscription(AvcTelemetry, 'avc/telemetry', on_telemetry, 10)
+    probe.create_subscription(DiagnosticArray, '/diagnostics',
+                              lambda msg: errors.extend(s.message for s in msg.status if s.level == DiagnosticStatus.ERROR), 10)
+    client = probe.create_client(SetBool, 'avc/enable')
+    spinner.start()
+    assert client.wait_for_service(timeout_sec=5.0) and _call(client, True).success
+    running = _wait_for(messages, arrived, lambda m: m.engaged and m.accel_rms < 0.5 * m.accel_rms_uncontrolled, 40.0)
+    assert running.supervisor == '' and running.loop_rate > 2500.0
+    os.kill(avc._loop.pid, signal.SIGKILL)
+    dead = _wait_for(messages, arrived, lambda m: m.supervisor.startswith(('loop_died', 'loop_stalled')), 10.0)
+    assert not dead.engaged and dead.force == 0.0 and not avc._loop.amplifier_enabled
+    _wait_for(messages, arrived, lambda m: any(e.startswith('amplifier disabled, live loop stopped') for e in errors), 5.0)
+    reply = _call(client, True)
+    assert reply.success and 'live loop restarted after: loop_' in reply.message
+    del messages[:]
+    again = _wait_for(messages, arrived, lambda m: m.engaged and m.supervisor == '', 40.0)
+    assert again.loop_rate > 2500.0 and avc._loop.amplifier_enabled

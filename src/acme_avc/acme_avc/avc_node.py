@@ -2,11 +2,15 @@
 
 Run: ``acme-avc --ros-args -r __ns:=/acme --params-file config/avc.yaml`` (or ``ros2 run acme_avc avc``).
 
-- Runs :class:`~acme_avc.loop.ControlLoop` in its own thread at ``rate_hz``: ``mode: sim`` in
-  lockstep with the structural model (faster than real time unless ``sim_real_time_factor`` paces
-  it), ``mode: live`` as a real-time loop measuring its rate, jitter and overruns.
+- ``mode: sim`` runs :class:`~acme_avc.loop.ControlLoop` in a thread of its own, in lockstep with
+  the structural model (faster than real time unless ``sim_real_time_factor`` paces it).
+- ``mode: live`` starts the real-time loop process (:class:`~acme_avc.live_loop.LiveLoop`: pinned
+  core, SCHED_FIFO, shared-memory rings) at ``rate_hz`` and supervises it: a loop that dies or
+  stalls gets the amplifier disabled and a latched fault (``loop_died`` / ``loop_stalled``), and
+  is restarted only by ``avc/enable`` true.
 - Engages while the bridge's ``tool_state.drill_on`` is true (``engage_on_drill``) or while
-  enabled through the ``avc/enable`` service (std_srvs/SetBool; enabling also clears a trip).
+  enabled through the ``avc/enable`` service (std_srvs/SetBool; enabling also clears a trip and
+  restarts a failed live loop).
 - Publishes ``avc/telemetry`` (acme_msgs_py/AvcTelemetry) at ``telemetry_rate_hz`` and
   ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at a tenth of it and on every supervisor trip.
 - Parameters from config/avc.yaml, validated at start-up and on every change: a limit beyond the
@@ -23,10 +27,12 @@ from std_srvs.srv import SetBool
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.msg import AvcTelemetry, ToolState
 
+from .live_loop import LiveLoop
 from .loop import build_sim_loop
 from .settings import DEFAULTS, AvcSettings, build_controllers, build_plant
 
-_RESTART_ONLY = ('mode', 'rate_hz', 'sim_load_case', 'limits.', 'sensors.', 'supervisor.', 'telemetry_rate_hz')
+_RESTART_ONLY = ('mode', 'rate_hz', 'sim_load_case', 'limits.', 'sensors.', 'supervisor.', 'telemetry_rate_hz',
+                 'live.')
 
 
 class AvcNode(Node):
@@ -41,7 +47,7 @@ class AvcNode(Node):
         values = self._settings.values
         self._plant = build_plant(self._settings)
         controller = self._build_controller(self._settings)
-        self._loop = build_sim_loop(self._settings, self._plant, controller)
+        self._live = values['mode'] == 'live'
         self._drill_on = False
         self._enabled = False
         self._last_trip = ''
@@ -52,17 +58,27 @@ class AvcNode(Node):
         self._telemetry_count = 0
         self.create_timer(1.0 / values['telemetry_rate_hz'], self._telemetry_callback)
         self.add_on_set_parameters_callback(self._parameters_callback)
-        self._stop = threading.Event()
-        if values['mode'] == 'sim':
-            target, args = self._loop.run_sim, (self._stop, values['sim_real_time_factor'])
+        if self._live:
+            self._loop = LiveLoop(self._settings)
+            self._thread = threading.Thread(target=self._report_live_start, name='avc_loop_start', daemon=True)
         else:
-            # Let the loop thread take the interpreter back within a fraction of a period.
-            sys.setswitchinterval(min(sys.getswitchinterval(), 0.5 * self._settings.dt_s))
-            target, args = self._loop.run_live, (self._stop,)
-        self._thread = threading.Thread(target=target, args=args, name='avc_loop', daemon=True)
+            self._loop = build_sim_loop(self._settings, self._plant, controller)
+            self._stop = threading.Event()
+            self._thread = threading.Thread(target=self._loop.run_sim, args=(self._stop, values['sim_real_time_factor']),
+                                            name='avc_loop', daemon=True)
         self._thread.start()
         self.get_logger().info(f'avc: {values["mode"]} loop at {values["rate_hz"]:.0f} Hz, controller '
                                f'{controller.name}, waiting for drill_on or avc/enable')
+
+    def _report_live_start(self):
+        """Log what real time the loop process got (or why it did not start)."""
+        try:
+            report = self._loop.wait_running(self._settings.values['live.start_timeout_s'])
+        except RuntimeError as error:
+            self.get_logger().error(f'avc: {error}')
+            return
+        log = self.get_logger().warning if 'WARNING' in report else self.get_logger().info
+        log(f'avc: live loop process {self._loop.pid} running: {report}')
 
     def _build_controller(self, settings):
         """The configured controller; every kind's gains are checked, so none in the file is unstable."""
@@ -76,11 +92,18 @@ class AvcNode(Node):
             self._apply_engagement(clear_trip=msg.drill_on)
 
     def _enable_callback(self, request, response):
-        """avc/enable: true engages (and clears a latched trip), false releases the request."""
+        """avc/enable: true engages (clears a latched trip, restarts a failed live loop), false releases the request."""
         self._enabled = request.data
+        restarted = ''
+        if request.data and self._live and self._loop.fault:
+            restarted = f' (live loop restarted after: {self._loop.fault})'
+            self.get_logger().warning(f'avc: restarting the live loop on request{restarted}')
+            self._loop.restart()
+            self._thread = threading.Thread(target=self._report_live_start, name='avc_loop_start', daemon=True)
+            self._thread.start()
         self._apply_engagement(clear_trip=request.data)
         response.success = True
-        response.message = ('enabled' if request.data else 'disabled') + (
+        response.message = ('enabled' if request.data else 'disabled') + restarted + (
             ' (drill running: stays engaged)' if self._drill_on and not request.data else '')
         return response
 
@@ -101,7 +124,10 @@ class AvcNode(Node):
         except ValueError as error:
             return SetParametersResult(successful=False, reason=str(error))
         self._settings = settings
-        self._loop.replace_controller(controller)
+        if self._live:
+            self._loop.replace_settings(settings)
+        else:
+            self._loop.replace_controller(controller)
         self.get_logger().info(f'avc: controller now {controller.name} {controller.params()}')
         return SetParametersResult(successful=True)
 
@@ -127,7 +153,9 @@ class AvcNode(Node):
         self._telemetry_pub.publish(msg)
         self._telemetry_count += 1
         if snap.supervisor and snap.supervisor != self._last_trip:
-            self.get_logger().error(f'avc: supervisor ramped the actuator off: {snap.supervisor}')
+            what = ('amplifier disabled, live loop stopped' if self._live and self._loop.fault
+                    else 'supervisor ramped the actuator off')
+            self.get_logger().error(f'avc: {what}: {snap.supervisor}')
         if self._telemetry_count % 10 == 1 or snap.supervisor != self._last_trip:
             self._publish_diagnostics(snap, msg.header.stamp)
         self._last_trip = snap.supervisor
@@ -136,7 +164,10 @@ class AvcNode(Node):
         status = DiagnosticStatus()
         status.name = f'{self.get_namespace().rstrip("/")}/avc: vibration control'
         status.hardware_id = 'H2W NCM01-19-050-2I'
-        if snap.supervisor:
+        if self._live and self._loop.fault:
+            status.level, status.message = DiagnosticStatus.ERROR, (
+                f'amplifier disabled, live loop stopped: {snap.supervisor} (avc/enable true restarts it)')
+        elif snap.supervisor:
             status.level, status.message = DiagnosticStatus.ERROR, f'actuator ramped off: {snap.supervisor}'
         elif snap.force_saturated or snap.stroke_at_stop:
             status.level, status.message = DiagnosticStatus.WARN, 'force limit or end stop reached'
@@ -152,9 +183,12 @@ class AvcNode(Node):
         self._diagnostics_pub.publish(array)
 
     def destroy_node(self):
-        """Stop the loop thread (the coil command ends at zero with it), then the node."""
-        self._stop.set()
-        self._thread.join(timeout=2.0)
+        """Stop the loop (amplifier off first in live mode; the coil command ends at zero), then the node."""
+        if self._live:
+            self._loop.close()
+        else:
+            self._stop.set()
+            self._thread.join(timeout=2.0)
         return super().destroy_node()
 
 

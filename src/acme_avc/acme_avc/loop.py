@@ -8,8 +8,9 @@ compute the controller's command, scale it by the supervisor's gain, apply it. I
 - ``live``: a real-time loop at the configured rate against an accelerometer source (anything with
   ``read() -> (accel_m_s2, stroke_m)`` and ``apply(force_n)``; here the simulated damper stands in
   for the hardware driver). Each period waits for its deadline (sleeping, then spinning for the
-  last ~0.2 ms), and the loop measures its achieved rate, the jitter of its period and the
-  periods that overran their deadline.
+  last ``spin_s``), and the loop measures its achieved rate, the jitter of its period and the
+  periods that overran their deadline. The ``avc`` node runs it in a process of its own
+  (:mod:`acme_avc.live_loop`), out of reach of the executor's interpreter lock.
 
 :meth:`ControlLoop.snapshot` returns the figures of the telemetry window since the previous
 snapshot (thread-safe), which the node publishes.
@@ -31,7 +32,7 @@ __all__ = ['ControlLoop', 'LoopSnapshot', 'LoopTiming', 'sim_load', 'build_sim_l
 
 _IDLE = (SupervisorState.OFF, SupervisorState.TRIPPED)
 
-_SPIN_S = 1.0e-3
+_SPIN_S = 1.0e-4
 
 
 @dataclass(frozen=True)
@@ -108,7 +109,6 @@ class ControlLoop:
         self._periods = deque(maxlen=20000)
         self.overruns = 0
         self.steps = 0
-        self._overran = False
         self._idle = True
         self._reset_window()
         self._rate_hz = float('nan')
@@ -136,8 +136,8 @@ class ControlLoop:
         return self._controller
 
     # -- the loop ---------------------------------------------------------------------------------
-    def step(self):
-        """One control period."""
+    def step(self, overran=False):
+        """One control period; ``overran``: the previous period missed its deadline (for the supervisor)."""
         with self._lock:
             if self._pending_controller is not None:
                 self._controller, self._pending_controller = self._pending_controller, None
@@ -151,7 +151,7 @@ class ControlLoop:
                     self._controller.reset()
                     self._idle = False
                 command = self._controller.step(accel, stroke)
-            gain = self.supervisor.update(accel, stroke, src.at_stop, src.fresh, self._overran)
+            gain = self.supervisor.update(accel, stroke, src.at_stop, src.fresh, overran)
             src.apply(command * gain)
             self._sum_sq += src.accel_m_s2 * src.accel_m_s2
             uncontrolled = src.accel_uncontrolled_m_s2
@@ -177,36 +177,53 @@ class ControlLoop:
             if k % 100 == 0:
                 self._rate_hz = k / max(time.perf_counter() - start, 1e-9)
 
-    def run_live(self, stop_event, max_periods=None):
-        """Real-time loop at 1/dt_s until ``stop_event`` (or ``max_periods``); returns its LoopTiming."""
-        period = self.dt_s
-        clock = time.perf_counter
+    def run_live(self, stop_event, max_periods=None, spin_s=_SPIN_S, on_period=None):
+        """Real-time loop at 1/dt_s until ``stop_event.is_set()`` (or ``max_periods``); returns its LoopTiming.
+
+        Each period sleeps until ``spin_s`` before its deadline (the sleep's wake-up is late by a
+        scheduler latency), then spins on the clock to the deadline, recording the longest gap
+        between two clock reads (the loop was off the CPU: preempted, interrupted, or its vCPU
+        descheduled), then steps. A period whose work (``on_period`` included) ends after the
+        next deadline is an overrun: the missed deadlines are dropped, the next period starts
+        one period later. ``on_period(start_ns, late_ns, work_ns, gap_ns, overran)`` is called
+        after each step, times in ns (``time.perf_counter_ns``, CLOCK_MONOTONIC on Linux).
+        """
+        period = int(round(self.dt_s * 1e9))
+        spin = int(round(spin_s * 1e9))
+        clock = time.perf_counter_ns
+        sleep = time.sleep
         start = clock()
         deadline = start + period
         previous = start
         count = 0
+        overran = False
         while not stop_event.is_set() and (max_periods is None or count < max_periods):
+            ahead = deadline - clock() - spin
+            if ahead > 0:
+                sleep(ahead * 1e-9)
+            gap = 0
             now = clock()
-            self._periods.append(now - previous)
+            while now < deadline:
+                read = clock()
+                if read - now > gap:
+                    gap = read - now
+                now = read
+            self._periods.append((now - previous) * 1e-9)
             previous = now
-            self.step()
+            self.step(overran)
             count += 1
-            remaining = deadline - clock()
-            if remaining < 0.0:
+            if on_period is not None:
+                on_period(now, now - deadline, clock() - now, gap, overran)
+            end = clock()
+            overran = end > deadline + period
+            if overran:
                 self.overruns += 1
-                self._overran = True
-                deadline = clock() + period  # drop the missed periods, keep the rate afterwards
-                continue
-            self._overran = False
-            if remaining > _SPIN_S:
-                time.sleep(remaining - _SPIN_S)
-            while clock() < deadline:
-                pass
-            deadline += period
+                deadline = end + period  # drop the missed periods, keep the rate afterwards
+            else:
+                deadline += period
             if count % 100 == 0:
-                self._rate_hz = count / (clock() - start)
-        elapsed = clock() - start
-        self._rate_hz = count / max(elapsed, 1e-9)
+                self._rate_hz = count / ((end - start) * 1e-9)
+        self._rate_hz = count / max((clock() - start) * 1e-9, 1e-9)
         return self.timing()
 
     def timing(self):
@@ -244,7 +261,7 @@ class ControlLoop:
         self._at_stop = False
 
 
-def build_sim_loop(settings, plant, controller, duration_s=None):
+def build_sim_loop(settings, plant, controller, duration_s=None, source_type=DamperPlant):
     """A ControlLoop on the simulated damper under the settings' sim load case (looping).
 
     Parameters
@@ -255,6 +272,7 @@ def build_sim_loop(settings, plant, controller, duration_s=None):
     duration_s : float, optional
         Length of the load record before it repeats (default: 26 s for drilling, 3.5 s for the step,
         whole spindle periods near 2 s for the sine).
+    source_type : DamperPlant or a subclass of it
     """
     values = settings.values
     name = values['sim_load_case']
@@ -262,7 +280,7 @@ def build_sim_loop(settings, plant, controller, duration_s=None):
     if duration_s is None:
         duration_s = {'drilling': 26.0, 'step': 3.5, 'none': 1.0}.get(name, round(2.0 * spindle_hz) / spindle_hz)
     t = np.arange(int(round(duration_s / settings.dt_s))) * settings.dt_s
-    source = DamperPlant(plant, sim_load(name, t, spindle_hz), settings.limits, settings.sensors, streamed=True)
+    source = source_type(plant, sim_load(name, t, spindle_hz), settings.limits, settings.sensors, streamed=True)
     supervisor = Supervisor(settings.supervisor, settings.dt_s, engaged=False)
     controller.reset()
     return ControlLoop(controller, source, supervisor, settings.dt_s)

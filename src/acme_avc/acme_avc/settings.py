@@ -11,6 +11,7 @@ takes, so the node and the command line share one reader. Refused, with the reas
 """
 from dataclasses import dataclass, field
 import math
+import os
 
 import numpy as np
 import yaml
@@ -35,6 +36,11 @@ DEFAULTS = {
     'sim_load_case': 'drilling',
     'sim_real_time_factor': 0.0,
     'engage_on_drill': True,
+    'live.cpu': -1,
+    'live.priority': 80,
+    'live.spin_s': 1.0e-4,
+    'live.stall_periods': 20,
+    'live.start_timeout_s': 60.0,
     'limits.peak_force_n': 66.8,
     'limits.continuous_force_n': 22.3,
     'limits.thermal_window_s': 1.0,
@@ -122,6 +128,14 @@ class AvcSettings:
             raise ValueError(f'sim_load_case: one of {_SIM_CASES} expected, got {v["sim_load_case"]!r}')
         for name, low, high in (('rate_hz', 500.0, 50000.0), ('telemetry_rate_hz', 1.0, 1000.0),
                                 ('spindle_frequency_hz', 1.0, 1000.0), ('sim_real_time_factor', 0.0, 1e6)):
+            if not low <= v[name] <= high:
+                raise ValueError(f'{name}: value in [{low}, {high}] expected, got {v[name]!r}')
+        cores = sorted(os.sched_getaffinity(0))
+        if v['live.cpu'] != -1 and v['live.cpu'] not in cores:
+            raise ValueError(f'live.cpu: -1 (automatic) or one of this machine\'s cores {cores} expected, '
+                             f'got {v["live.cpu"]!r}')
+        for name, low, high in (('live.priority', 0, 99), ('live.spin_s', 0.0, 0.01), ('live.stall_periods', 2, 10000),
+                                ('live.start_timeout_s', 1.0, 600.0)):
             if not low <= v[name] <= high:
                 raise ValueError(f'{name}: value in [{low}, {high}] expected, got {v[name]!r}')
         try:

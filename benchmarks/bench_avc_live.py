@@ -1,0 +1,164 @@
+"""Benchmark of the live AVC loop process (issue 13): its timing at 5 and 10 kHz, alone and under load.
+
+Four runs of ``--run-s`` (default 60 s) each: 5 kHz and 10 kHz, first with nothing of ours in the
+background, then with the demo cell (``acme-cell``: bridge, kinematics and sequencer processes
+drilling the sample grid, restarted when it finishes) running alongside in a ROS domain of its own.
+Each run starts the loop process exactly as the ``avc`` node does (:class:`LiveLoop`, settings from
+config/avc.yaml with the rate and the 45 N sine load case), engages it, lets it settle for 2 s,
+then reads its telemetry ring every 20 ms as the node does and judges every period:
+
+- achieved rate: periods / wall time between the first and the last period start;
+- overruns: periods whose work ended after the next deadline (their missed deadlines dropped);
+- jitter: |period start - previous period start - nominal period|, p50 / p99 / max;
+- lateness: period start - its deadline (how late the sleep + spin woke), p99 / max;
+- work: time of one period's step (sensors, controller, supervisor, simulated damper), p50 / p99 / max;
+- worst preemption: the longest gap between two clock reads while spinning to a deadline, the
+  loop being off its core (another task, an interrupt, the hypervisor descheduling the vCPU).
+
+Prints the machine (cores, kernel, PREEMPT_RT, isolated cores, RT throttling, load average), one
+line per run, then ONE JSON line. Others share this machine: the load average printed with each
+run says how alone "alone" was.
+
+    .venv/bin/python benchmarks/bench_avc_live.py [--run-s 60] [--rates 5000 10000] [--no-load]
+"""
+import argparse
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from acme_avc.live_loop import OVERRAN, LiveLoop
+from acme_avc.realtime import system_facts
+from acme_avc.settings import load_settings
+from acme_msgs_py.domain import isolate_ros_domain
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class DemoCell:
+    """The demo cell drilling in the background, restarted whenever it finishes (a context manager)."""
+
+    def __init__(self, directory):
+        self._directory = directory
+        self._process = None
+        self.runs = 0
+
+    def _start(self):
+        self.runs += 1
+        self._log = open(os.path.join(self._directory, f'cell-{self.runs}.log'), 'w')
+        self._process = subprocess.Popen(
+            [sys.executable, '-m', 'acme_sequencer.cell', '--no-progress', '--report-dir', self._directory,
+             '--log-dir', self._directory], stdout=self._log, stderr=subprocess.STDOUT, cwd=ROOT)
+
+    def keep_running(self):
+        """Restart the cell if its job ended."""
+        if self._process.poll() is not None:
+            self._log.close()
+            self._start()
+
+    def __enter__(self):
+        self._start()
+        return self
+
+    def __exit__(self, *exc):
+        self._process.terminate()  # the cell cancels its job safely and stops its graph on SIGTERM/SIGINT
+        try:
+            self._process.wait(timeout=20.0)
+        except subprocess.TimeoutExpired:
+            self._process.kill()
+            self._process.wait()
+        self._log.close()
+
+
+def run(settings, run_s, background=None):
+    """One timed run of the loop process; returns its figures (dict)."""
+    loop = LiveLoop(settings)
+    try:
+        report = loop.wait_running()
+        loop.set_engaged(True)
+        time.sleep(2.0)
+        loop.take()
+        chunks = []
+        end = time.monotonic() + run_s
+        load = os.getloadavg()[0]
+        while time.monotonic() < end:
+            time.sleep(0.02)
+            chunks.append(loop.take())
+            if background is not None:
+                background.keep_running()
+        snap = loop.snapshot()
+        fault = loop.fault
+    finally:
+        loop.close()
+    records = np.concatenate(chunks)
+    if len(records) < 2:
+        raise RuntimeError(f'the loop process gave {len(records)} periods; fault: {fault or "none"}')
+    period_s = settings.dt_s
+    starts = records['start_ns']
+    periods = np.diff(starts) * 1e-9
+    jitter = np.abs(periods - period_s)
+    late, work, gap = records['late_ns'] * 1e-9, records['work_ns'] * 1e-9, records['gap_ns'] * 1e-9
+    overruns = int(np.count_nonzero(records['flags'] & OVERRAN))
+    return {'rate_hz': round(len(periods) / ((starts[-1] - starts[0]) * 1e-9), 1), 'periods': len(records),
+            'overruns': overruns, 'overrun_fraction': overruns / len(records),
+            'jitter_p50_us': round(1e6 * np.percentile(jitter, 50), 2), 'jitter_p99_us': round(1e6 * np.percentile(jitter, 99), 2),
+            'jitter_max_us': round(1e6 * jitter.max(), 1), 'late_p99_us': round(1e6 * np.percentile(late, 99), 2),
+            'late_max_us': round(1e6 * late.max(), 1), 'work_p50_us': round(1e6 * np.percentile(work, 50), 2),
+            'work_p99_us': round(1e6 * np.percentile(work, 99), 2), 'work_max_us': round(1e6 * work.max(), 1),
+            'worst_preemption_us': round(1e6 * gap.max(), 1),
+            'preemptions_over_20us': int(np.count_nonzero(gap > 20e-6)),
+            'lost_records': loop.lost, 'supervisor': snap.supervisor, 'fault': fault,
+            'damping': round(snap.accel_rms_m_s2 / snap.accel_rms_uncontrolled_m_s2, 3),
+            'load_average_1min': round(load, 2), 'realtime': report}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--run-s', type=float, default=60.0, help='length of each run, s (default 60)')
+    parser.add_argument('--rates', type=float, nargs='+', default=[5000.0, 10000.0], help='loop rates, Hz')
+    parser.add_argument('--no-load', action='store_true', help='skip the runs under the demo cell')
+    args = parser.parse_args()
+    isolate_ros_domain()
+    facts = system_facts()
+    print(f'machine: {facts["cpus"]} cores, kernel {facts["kernel"]}, PREEMPT_RT {"yes" if facts["preempt_rt"] else "no"}, '
+          f'isolated cores: {facts["isolated_cpus"] or "none"}, RT throttling {facts["rt_runtime_us"]} us/s, '
+          f'load average {os.getloadavg()[0]:.1f} (others share this machine)')
+    base = load_settings(ROOT / 'config' / 'avc.yaml')
+    figures = {'cpu_count': facts['cpus'], 'preempt_rt': facts['preempt_rt'], 'isolated_cpus': facts['isolated_cpus'],
+               'rt_runtime_us': facts['rt_runtime_us'], 'run_s': args.run_s}
+    conditions = [('alone', False)] + ([] if args.no_load else [('demo_cell', True)])
+    with tempfile.TemporaryDirectory(prefix='bench-avc-live-') as directory:
+        for condition, loaded in conditions:
+            for rate in args.rates:
+                settings = load_settings(ROOT / 'config' / 'avc.yaml',
+                                         {'mode': 'live', 'rate_hz': rate, 'sim_load_case': 'sine'})
+                if loaded:
+                    with DemoCell(directory) as cell:
+                        time.sleep(5.0)  # the graph up and drilling
+                        result = run(settings, args.run_s, cell)
+                    result['cell_runs'] = cell.runs
+                else:
+                    result = run(settings, args.run_s)
+                key = f'{int(rate / 1000)}khz_{condition}'
+                figures[key] = result
+                print(f'{rate / 1000:.0f} kHz {condition:<9} ({args.run_s:.0f} s, load avg {result["load_average_1min"]:.1f}): '
+                      f'achieved {result["rate_hz"]:.1f} Hz, overruns {result["overruns"]} of {result["periods"]} '
+                      f'({100 * result["overrun_fraction"]:.3f} %), jitter p50 {result["jitter_p50_us"]:.1f} / p99 '
+                      f'{result["jitter_p99_us"]:.1f} / max {result["jitter_max_us"]:.0f} us, lateness p99 '
+                      f'{result["late_p99_us"]:.1f} / max {result["late_max_us"]:.0f} us, step p50 '
+                      f'{result["work_p50_us"]:.1f} / p99 {result["work_p99_us"]:.1f} / max {result["work_max_us"]:.0f} us, '
+                      f'worst preemption {result["worst_preemption_us"]:.0f} us '
+                      f'({result["preemptions_over_20us"]} over 20 us), damping x{result["damping"]}, '
+                      f'{result["lost_records"]} records lost'
+                      + (f', FAULT {result["fault"]}' if result['fault'] else ''))
+        print(f'loop process: {figures[key]["realtime"]}; spin {base.values["live.spin_s"] * 1e6:.0f} us before each deadline')
+    print(json.dumps(figures))
+
+
+if __name__ == '__main__':
+    main()

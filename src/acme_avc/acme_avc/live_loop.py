@@ -1,0 +1,470 @@
+"""The live control loop in a process of its own, and the ``avc`` node's side of it (no ROS here).
+
+In ``mode: live`` the loop must not share an interpreter lock with the rclpy executor (a Python
+thread next to it reached 3.6 of 5 kHz with millisecond stalls). :class:`LiveLoop` (node side)
+starts ``python -m acme_avc.live_loop`` and talks to it only through one shared-memory block
+(:class:`LoopChannel`): a lock-free telemetry ring (one record per period, loop -> node), a
+lock-free command ring (engage, new settings, node -> loop), a heartbeat (periods done) and the
+amplifier enable. The loop process (:func:`run_loop_process`) makes itself real time
+(:func:`acme_avc.realtime.make_realtime`: pinned core, SCHED_FIFO, locked memory, frozen gc) and
+runs :meth:`ControlLoop.run_live <acme_avc.loop.ControlLoop.run_live>`.
+
+Fail safe: a watchdog thread in the node checks the heartbeat and the process. A loop that died
+(any exit while it should run) or stalled (no period for ``live.stall_periods`` periods) gets the
+amplifier disabled, is killed, and its fault latched (``loop_died`` / ``loop_stalled``, shown as
+the supervisor reason); it restarts only on request (:meth:`LiveLoop.restart`, the node's
+``avc/enable``). The amplifier enable is a word in the shared block that the node clears; in this
+stand-in the simulated damper (:class:`GatedDamper`) drives no force while it is clear, on the
+machine it is the amplifier's enable input, which the node drives independently of the loop.
+"""
+import argparse
+import json
+import math
+import mmap
+import os
+import queue
+import signal
+import subprocess
+import sys
+import threading
+import time
+import traceback
+from multiprocessing import shared_memory
+
+import numpy as np
+
+from .closed_loop import DamperPlant
+from .loop import LoopSnapshot, build_sim_loop
+from .realtime import make_realtime
+from .settings import AvcSettings, build_controllers, build_plant
+from .shm_ring import Ring, ring_bytes
+
+__all__ = ['LiveLoop', 'LoopChannel', 'GatedDamper', 'TELEMETRY', 'OVERRAN', 'SATURATED', 'AT_STOP',
+           'run_loop_process', 'main']
+
+#: One record per period, loop -> node. Times in ns (CLOCK_MONOTONIC), the rest SI.
+TELEMETRY = np.dtype([('start_ns', '<i8'), ('late_ns', '<i8'), ('work_ns', '<i8'), ('gap_ns', '<i8'),
+                      ('accel', '<f8'), ('accel_uncontrolled', '<f8'), ('stroke', '<f8'), ('force', '<f8'),
+                      ('force_rms', '<f8'), ('gain', '<f8'), ('flags', '<u8')])
+#: flags bits of a TELEMETRY record.
+OVERRAN, SATURATED, AT_STOP = 1, 2, 4
+#: One JSON message, node -> loop.
+COMMAND = np.dtype([('size', '<u4'), ('payload', 'S4092')])
+
+_MAGIC = 0xAC3E_1009
+# Words of the header (int64), and who writes each.
+_W_MAGIC, _W_STATE, _W_PID, _W_HEARTBEAT, _W_AMPLIFIER, _W_STOP, _W_REASON_SEQ, _W_REPORT_SEQ = range(8)
+STARTING, RUNNING, STOPPED, FAILED = 0, 1, 2, 3
+_TEXTS = {'reason': (128, 256), 'controller': (384, 64), 'report': (448, 1536)}  # offset, size
+_RINGS_AT = 2048
+_COMMANDS = 16
+
+
+class LoopChannel:
+    """The shared-memory block between the node and its loop process (see the module docstring).
+
+    Create it in the node (:meth:`create`), attach to it by name in the loop (:meth:`attach`).
+    """
+
+    def __init__(self, memory, buf, capacity):
+        self.memory = memory  # the node's SharedMemory (owner), or None in the loop process
+        self.buf = buf
+        self.name = memory.name if memory is not None else None
+        self.words = np.ndarray((16,), dtype='<i8', buffer=buf, offset=0)
+        self.telemetry = Ring(buf, _RINGS_AT, TELEMETRY, capacity, overwrite=True)
+        self.commands = Ring(buf, _RINGS_AT + ring_bytes(TELEMETRY, capacity), COMMAND, _COMMANDS, overwrite=False)
+
+    @staticmethod
+    def size(capacity):
+        """Bytes of a block whose telemetry ring holds ``capacity`` periods."""
+        return _RINGS_AT + ring_bytes(TELEMETRY, capacity) + ring_bytes(COMMAND, _COMMANDS)
+
+    @classmethod
+    def create(cls, capacity):
+        """A new zeroed block (the node owns it and unlinks it on :meth:`close`)."""
+        size = cls.size(capacity)
+        memory = shared_memory.SharedMemory(create=True, size=size)
+        memory.buf[:size] = bytes(size)
+        channel = cls(memory, memory.buf, capacity)
+        channel.words[_W_MAGIC] = _MAGIC
+        return channel
+
+    @classmethod
+    def attach(cls, name, capacity):
+        """The block ``name`` made by :meth:`create` (raises ValueError if it is not one).
+
+        Mapped from /dev/shm directly: SharedMemory would register it with a resource tracker of
+        this process (Python 3.11), which unlinks it when the loop exits, under the node's feet.
+        """
+        with open(os.path.join('/dev/shm', name.lstrip('/')), 'r+b') as stream:
+            mapped = mmap.mmap(stream.fileno(), 0)
+        if len(mapped) != cls.size(capacity):
+            raise ValueError(f'shared memory {name!r}: {len(mapped)} bytes, {cls.size(capacity)} expected')
+        channel = cls(None, memoryview(mapped), capacity)
+        channel._mapped = mapped
+        if channel.words[_W_MAGIC] != _MAGIC:
+            raise ValueError(f'shared memory {name!r} is not an avc loop channel')
+        return channel
+
+    def set_text(self, key, text):
+        """Write one of the header's texts (reason, controller, report); its sequence word says it changed."""
+        offset, size = _TEXTS[key]
+        data = text.encode()[:size - 1]
+        self.buf[offset:offset + size] = data + bytes(size - len(data))
+        if key == 'reason':
+            self.words[_W_REASON_SEQ] += 1
+        elif key == 'report':
+            self.words[_W_REPORT_SEQ] += 1
+
+    def text(self, key):
+        """Read one of the header's texts."""
+        offset, size = _TEXTS[key]
+        return bytes(self.buf[offset:offset + size]).split(b'\0', 1)[0].decode(errors='replace')
+
+    def send(self, message):
+        """Queue a JSON command for the loop; False if the loop has not taken the previous ones."""
+        data = json.dumps(message).encode()
+        if len(data) > COMMAND['payload'].itemsize:
+            raise ValueError(f'loop command of {len(data)} bytes: at most {COMMAND["payload"].itemsize}')
+        return self.commands.put(len(data), data)
+
+    def receive(self):
+        """Commands queued by the node, oldest first (decoded)."""
+        return [json.loads(bytes(r['payload'][:r['size']])) for r in self.commands.take()]
+
+    def close(self):
+        """Drop this side's views; the owner also unlinks the block."""
+        del self.words, self.telemetry, self.commands
+        if self.memory is not None:
+            self.buf = None
+            self.memory.close()
+            self.memory.unlink()
+        else:
+            self.buf.release()
+            self._mapped.close()
+
+
+class GatedDamper(DamperPlant):
+    """The simulated damper behind an amplifier whose enable is ``enable[0]`` (a shared-memory word).
+
+    Disabled, the coil gets no current: every command is applied as 0 N.
+    """
+
+    enable = (1,)
+
+    def apply(self, command_n):
+        """Apply the command if the amplifier is enabled, else 0 N."""
+        return super().apply(command_n if self.enable[0] else 0.0)
+
+
+# -- the loop process ------------------------------------------------------------------------------
+
+class _StopFlag:
+    """run_live's stop event: the node's stop word or a SIGTERM."""
+
+    def __init__(self, words):
+        self._words = words
+        self.signalled = False
+
+    def is_set(self):
+        return self.signalled or bool(self._words[_W_STOP])
+
+
+def _build_loop(settings):
+    plant = build_plant(settings)
+    kind = settings.values['controller']
+    controller = build_controllers(settings, plant, kinds=(kind,))[kind]
+    return plant, build_sim_loop(settings, plant, controller, source_type=GatedDamper)
+
+
+def run_loop_process(channel, settings):
+    """Body of the loop process: build, go real time, run until stopped; returns the exit status."""
+    values = settings.values
+    plant, loop = _build_loop(settings)
+    loop.source.enable = channel.words[_W_AMPLIFIER:_W_AMPLIFIER + 1]
+    supervisor, source, telemetry, words = loop.supervisor, loop.source, channel.telemetry, channel.words
+    channel.set_text('controller', loop.controller.name)
+    # Controllers are rebuilt from new settings by a thread started before going real time: it
+    # keeps SCHED_OTHER and every core, and the loop swaps the result in at a period boundary.
+    requests = queue.SimpleQueue()
+
+    def builder():
+        while True:
+            new_settings = requests.get()
+            if new_settings is None:
+                return
+            kind = new_settings.values['controller']
+            loop.replace_controller(build_controllers(new_settings, plant, kinds=(kind,))[kind])
+            channel.set_text('controller', kind)
+
+    threading.Thread(target=builder, name='avc_controller_builder', daemon=True).start()
+    sys.setswitchinterval(5e-5)  # the builder gives the interpreter back within a fraction of a period
+    stop = _StopFlag(words)
+    signal.signal(signal.SIGTERM, lambda *_: setattr(stop, 'signalled', True))
+    report = make_realtime(None if values['live.cpu'] < 0 else values['live.cpu'], values['live.priority'])
+    channel.set_text('report', report.summary())
+    reason = ['']
+
+    def on_period(start_ns, late_ns, work_ns, gap_ns, overran):
+        flags = (OVERRAN if overran else 0) | (SATURATED if source.force_saturated else 0) | (
+            AT_STOP if source.at_stop else 0)
+        telemetry.put(start_ns, late_ns, work_ns, gap_ns, source.accel_m_s2, source.accel_uncontrolled_m_s2,
+                       source.stroke_m, source.force_n, source.thermal_rms_n, supervisor.gain, flags)
+        words[_W_HEARTBEAT] = loop.steps
+        if supervisor.reason != reason[0]:
+            reason[0] = supervisor.reason
+            channel.set_text('reason', supervisor.reason)
+        if channel.commands.pending():
+            for command in channel.receive():
+                if 'engage' in command:
+                    loop.set_engaged(command['engage'], clear_trip=command.get('clear_trip', False))
+                if 'settings' in command:
+                    requests.put(AvcSettings.from_flat(command['settings']))
+
+    words[_W_STATE] = RUNNING
+    try:
+        loop.run_live(stop, spin_s=values['live.spin_s'], on_period=on_period)
+    finally:
+        source.apply(0.0)
+        requests.put(None)
+    words[_W_STATE] = STOPPED
+    return 0
+
+
+def main(argv=None):
+    """``python -m acme_avc.live_loop --channel NAME --capacity N --settings JSON`` (started by LiveLoop)."""
+    parser = argparse.ArgumentParser(
+        prog='python -m acme_avc.live_loop',
+        description='The avc node\'s real-time loop process (started by the node in mode: live, not by hand).',
+        epilog='Exit status: 0 stopped on request, 2 bad arguments or settings, 3 the loop failed.')
+    parser.add_argument('--channel', required=True, help='name of the shared-memory block made by the node')
+    parser.add_argument('--capacity', type=int, required=True, help='telemetry ring capacity, periods')
+    parser.add_argument('--settings', required=True, help='flat settings as JSON (dotted names)')
+    args = parser.parse_args(argv)
+    try:
+        settings = AvcSettings.from_flat(json.loads(args.settings))
+        channel = LoopChannel.attach(args.channel, args.capacity)
+    except (ValueError, FileNotFoundError) as error:
+        print(f'avc loop: {error}', file=sys.stderr)
+        return 2
+    channel.words[_W_PID] = os.getpid()
+    try:
+        return run_loop_process(channel, settings)
+    except Exception as error:  # reported through the channel, then the process ends: the node sees it die
+        traceback.print_exc()
+        channel.set_text('reason', f'loop_failed: {type(error).__name__}: {error}')
+        channel.words[_W_STATE] = FAILED
+        return 3
+
+
+# -- the node's side -------------------------------------------------------------------------------
+
+class LiveLoop:
+    """Starts, feeds, reads and watches the loop process (node side; see the module docstring).
+
+    Offers what the node uses of a ControlLoop: :meth:`set_engaged`, :meth:`snapshot`, and
+    :meth:`replace_settings` for new gains.
+
+    Parameters
+    ----------
+    settings : AvcSettings
+        ``mode`` is ignored (this is the live loop); ``live.*`` set the process.
+    telemetry_capacity : int
+        Periods the telemetry ring holds (the node must read within that time).
+    on_fault : callable(reason), optional
+        Called from the watchdog thread when a fault is latched.
+    """
+
+    def __init__(self, settings, telemetry_capacity=32768, on_fault=None):
+        self._settings = settings
+        self._capacity = int(telemetry_capacity)
+        self._on_fault = on_fault
+        self._dt_ns = int(round(settings.dt_s * 1e9))
+        self._lock = threading.Lock()  # the node's producers (executor threads, watchdog) of commands
+        self._engaged_request = (False, False)
+        self.fault = ''
+        self.fault_time_s = math.nan
+        self.overruns = 0
+        self.periods = 0
+        self.lost = 0
+        self.channel = None
+        self._process = None
+        self._watchdog = None
+        self._start()
+
+    # -- process life --------------------------------------------------------------------------------
+    def _start(self):
+        self.channel = LoopChannel.create(self._capacity)
+        self.channel.words[_W_AMPLIFIER] = 1
+        settings_json = json.dumps(self._settings.values)
+        self._process = subprocess.Popen(
+            [sys.executable, '-m', 'acme_avc.live_loop', '--channel', self.channel.name,
+             '--capacity', str(self._capacity), '--settings', settings_json])
+        self._closing = threading.Event()
+        self._last_start_ns = None
+        self._watchdog = threading.Thread(target=self._watch, args=(self._process, self.channel, self._closing),
+                                          name='avc_loop_watchdog', daemon=True)
+        self._watchdog.start()
+
+    def wait_running(self, timeout_s=None):
+        """Block until the loop runs (at most ``timeout_s``, default ``live.start_timeout_s``); returns its
+        real-time report. Raises RuntimeError on a fault or a time-out."""
+        timeout_s = self._settings.values['live.start_timeout_s'] if timeout_s is None else timeout_s
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            if self.fault:
+                raise RuntimeError(f'avc loop did not start: {self.fault}')
+            if self.channel.words[_W_STATE] == RUNNING and self.channel.words[_W_REPORT_SEQ]:
+                return self.channel.text('report')
+            time.sleep(0.01)
+        raise RuntimeError(f'avc loop not running after {timeout_s} s')
+
+    @property
+    def pid(self):
+        """Process id of the loop process."""
+        return self._process.pid
+
+    @property
+    def amplifier_enabled(self):
+        """Whether the amplifier enable is on."""
+        return bool(self.channel.words[_W_AMPLIFIER])
+
+    def _watch(self, process, channel, closing):
+        """Watchdog: latch a fault when the loop dies or stalls (see the module docstring)."""
+        values = self._settings.values
+        stall_ns = int(values['live.stall_periods'] * self._dt_ns)
+        start_deadline = time.monotonic_ns() + int(values['live.start_timeout_s'] * 1e9)
+        tick_s = min(1e-3, 0.5 * stall_ns * 1e-9)
+        last_beat, last_change = -1, time.monotonic_ns()
+        while not closing.wait(tick_s):
+            now = time.monotonic_ns()
+            code = process.poll()
+            if code is not None:
+                if not closing.is_set():
+                    reason = channel.text('reason') if channel.words[_W_STATE] == FAILED else ''
+                    self._latch(f'loop_died: loop process exited with status {code}'
+                                + (f' ({reason})' if reason else ''))
+                return
+            state = channel.words[_W_STATE]
+            if state in (STOPPED, FAILED):  # left its loop by itself (a signal, an error): as good as dead
+                try:
+                    code = process.wait(timeout=1.0)
+                except subprocess.TimeoutExpired:
+                    code = 'none yet'
+                reason = channel.text('reason') if state == FAILED else 'stopped without being asked'
+                self._latch(f'loop_died: loop process exited with status {code} ({reason})')
+                return
+            if state == STARTING:
+                if now > start_deadline:
+                    self._latch(f'loop_stalled: loop process not running {values["live.start_timeout_s"]} s '
+                                'after start')
+                    return
+                last_change = now
+                continue
+            beat = int(channel.words[_W_HEARTBEAT])
+            if beat != last_beat:
+                last_beat, last_change = beat, now
+            elif now - last_change > stall_ns:
+                self._latch(f'loop_stalled: no period for {(now - last_change) * 1e-3:.0f} us '
+                            f'(limit {values["live.stall_periods"]} periods)')
+                return
+
+    def _latch(self, reason):
+        """Coil off, loop killed, fault latched (first reason kept)."""
+        self.channel.words[_W_AMPLIFIER] = 0
+        if self._process.poll() is None:
+            self._process.kill()
+        if not self.fault:
+            self.fault = reason
+            self.fault_time_s = time.monotonic()
+            if self._on_fault is not None:
+                self._on_fault(reason)
+
+    def restart(self):
+        """Start a new loop process after a fault (on request only); the engagement request is kept."""
+        self._stop_process()
+        self.fault = ''
+        self.fault_time_s = math.nan
+        self._start()
+        engaged, _ = self._engaged_request
+        if engaged:
+            self.set_engaged(True, clear_trip=True)
+
+    def _stop_process(self):
+        self._closing.set()
+        channel, process = self.channel, self._process
+        channel.words[_W_AMPLIFIER] = 0
+        channel.words[_W_STOP] = 1
+        try:
+            process.wait(timeout=2.0)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+        self._watchdog.join(timeout=2.0)
+        self.channel = None
+        channel.close()
+
+    def close(self):
+        """Amplifier off, stop the loop process (kill it if it does not stop within 2 s), free the block."""
+        if self.channel is not None:
+            self._stop_process()
+
+    # -- commands ------------------------------------------------------------------------------------
+    def _send(self, message):
+        with self._lock:
+            if self.channel is None or not self.channel.send(message):
+                raise RuntimeError('avc loop command queue full (the loop process is not taking commands)')
+
+    def set_engaged(self, engaged, clear_trip=False):
+        """Engage (ramp in) or disengage; ``clear_trip`` resets the supervisor's latched trip first."""
+        self._engaged_request = (bool(engaged), bool(clear_trip))
+        if not self.fault:
+            self._send({'engage': bool(engaged), 'clear_trip': bool(clear_trip)})
+
+    def replace_settings(self, settings):
+        """New gains: the loop process rebuilds its controller from ``settings`` (checked by the caller)."""
+        self._settings = settings
+        if not self.fault:
+            self._send({'settings': settings.values})
+
+    # -- telemetry -----------------------------------------------------------------------------------
+    def take(self):
+        """Telemetry records since the last call (a TELEMETRY array); keeps the cumulative counts."""
+        if self.channel is None:
+            return np.zeros(0, TELEMETRY)
+        records = self.channel.telemetry.take()
+        self.lost = self.channel.telemetry.lost
+        self.periods += len(records)
+        self.overruns += int(np.count_nonzero(records['flags'] & OVERRAN))
+        return records
+
+    def snapshot(self):
+        """Figures since the previous snapshot, as LoopSnapshot (supervisor: the latched loop fault first)."""
+        records = self.take()
+        channel = self.channel
+        starts = records['start_ns']
+        if self._last_start_ns is not None and len(starts):
+            starts = np.concatenate(([self._last_start_ns], starts))
+        if len(records):
+            self._last_start_ns = int(records['start_ns'][-1])
+        periods = np.diff(starts) * 1e-9
+        rate = (len(periods) / periods.sum()) if len(periods) and periods.sum() > 0 else math.nan
+        jitter = float(np.percentile(np.abs(periods - self._dt_ns * 1e-9), 99)) if len(periods) else math.nan
+        rms = (lambda x: float(np.sqrt(np.mean(np.square(x)))) if len(x) else math.nan)
+        last = records[-1] if len(records) else None
+        reason = self.fault or (channel.text('reason') if channel is not None else '')
+        return LoopSnapshot(
+            engaged=bool(last is not None and last['gain'] > 0.0 and not self.fault),
+            controller=channel.text('controller') if channel is not None else self._settings.values['controller'],
+            accel_rms_m_s2=rms(records['accel']), accel_rms_uncontrolled_m_s2=rms(records['accel_uncontrolled']),
+            force_n=float(last['force']) if last is not None and not self.fault else 0.0,
+            force_rms_n=float(last['force_rms']) if last is not None else math.nan,
+            stroke_m=float(last['stroke']) if last is not None else math.nan,
+            force_saturated=bool(np.any(records['flags'] & SATURATED)),
+            stroke_at_stop=bool(np.any(records['flags'] & AT_STOP)),
+            loop_rate_hz=float(rate), loop_jitter_p99_s=jitter, overruns=self.overruns, supervisor=reason,
+            steps=int(channel.words[_W_HEARTBEAT]) if channel is not None else self.periods)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

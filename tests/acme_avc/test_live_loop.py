@@ -1,0 +1,120 @@
+"""The live loop process: runs at its rate through the shared-memory rings, takes new settings,
+and fails safe (a stalled or dead loop gets the amplifier disabled and a latched fault, restarted
+only on request)."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from acme_avc.live_loop import GatedDamper, LiveLoop
+from acme_avc.loop import build_sim_loop
+from acme_avc.settings import AvcSettings, build_controllers, build_plant
+
+SETTINGS = {'mode': 'live', 'rate_hz': 5000.0, 'sim_load_case': 'sine'}
+
+
+def _wait(predicate, timeout_s, what):
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.02)
+    raise AssertionError(f'{what} not within {timeout_s} s')
+
+
+@pytest.fixture
+def live():
+    loop = LiveLoop(AvcSettings.from_flat(SETTINGS))
+    yield loop
+    loop.close()
+
+
+def _engaged_snapshot(loop):
+    loop.snapshot()
+    time.sleep(0.4)
+    return loop.snapshot()
+
+
+def test_the_loop_runs_in_its_own_real_time_process_and_damps(live):
+    report = live.wait_running()
+    assert live.pid != os.getpid()
+    # root here: pinned and SCHED_FIFO; elsewhere the report carries the warning instead
+    assert 'SCHED_FIFO priority 80' in report or 'WARNING: no SCHED_FIFO' in report
+    idle = _engaged_snapshot(live)
+    assert not idle.engaged and idle.force_n == 0.0 and idle.steps > 0
+    live.set_engaged(True)
+    time.sleep(1.0)
+    snap = _engaged_snapshot(live)
+    assert snap.engaged and snap.supervisor == '' and snap.controller == 'velocity_fb_tone_ff'
+    assert snap.accel_rms_m_s2 < 0.5 * snap.accel_rms_uncontrolled_m_s2
+    assert snap.loop_rate_hz > 2500.0 and live.lost == 0  # the node's reader keeps up with the ring
+    live.replace_settings(AvcSettings.from_flat({**SETTINGS, 'controller': 'thesis_pp'}))
+    _wait(lambda: live.snapshot().controller == 'thesis_pp', 10.0, 'the new controller')
+
+
+def test_a_stalled_loop_gets_the_amplifier_disabled_and_a_latched_fault(live):
+    live.wait_running()
+    live.set_engaged(True)
+    time.sleep(0.3)
+    assert live.amplifier_enabled and not live.fault
+    os.kill(live.pid, signal.SIGSTOP)
+    stopped = time.monotonic()
+    _wait(lambda: live.fault, 5.0, 'the stall fault')
+    detected_s = live.fault_time_s - stopped
+    assert live.fault.startswith('loop_stalled: no period for') and not live.amplifier_enabled
+    print(f'stall detected {detected_s * 1e3:.1f} ms after SIGSTOP ({live.fault})')
+    snap = live.snapshot()
+    assert not snap.engaged and snap.force_n == 0.0 and snap.supervisor == live.fault
+    live.set_engaged(True, clear_trip=True)  # engaging does not restart a failed loop ...
+    assert live.fault and not live.amplifier_enabled
+    live.restart()  # ... a request to restart does, and keeps the engagement request
+    live.wait_running()
+    assert live.amplifier_enabled and not live.fault
+    _wait(lambda: live.snapshot().engaged, 10.0, 'engaged after the restart')
+
+
+def test_a_dead_loop_is_a_latched_fault(live):
+    live.wait_running()
+    os.kill(live.pid, signal.SIGTERM)  # the loop leaves cleanly: still not asked to
+    _wait(lambda: live.fault, 5.0, 'the death fault')
+    assert live.fault == 'loop_died: loop process exited with status 0 (stopped without being asked)'
+    assert not live.amplifier_enabled
+    live.restart()
+    live.wait_running()
+    os.kill(live.pid, signal.SIGKILL)
+    _wait(lambda: live.fault, 5.0, 'the kill fault')
+    # Killed, the process stops making periods before it is reaped: either is reported, both latch.
+    assert live.fault.startswith(('loop_died: loop process exited with status -9', 'loop_stalled: no period'))
+    assert not live.amplifier_enabled
+
+
+def test_a_disabled_amplifier_drives_no_force():
+    settings = AvcSettings.from_flat({**SETTINGS, 'rate_hz': 2000.0})
+    plant = build_plant(settings)
+    controller = build_controllers(settings, plant, kinds=('velocity_fb',))['velocity_fb']
+    loop = build_sim_loop(settings, plant, controller, source_type=GatedDamper)
+    enable = np.ones(1, dtype='<i8')
+    loop.source.enable = enable
+    loop.set_engaged(True)
+    for _ in range(400):
+        loop.step()
+    assert loop.source.force_n != 0.0
+    enable[0] = 0
+    loop.step()
+    assert loop.source.force_n == 0.0
+
+
+def test_where_real_time_is_refused_the_report_says_so():
+    code = ('import json; from acme_avc.realtime import make_realtime; r = make_realtime(999, 100); '
+            'print(json.dumps([r.policy, r.cpu, r.warnings]))')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=60, check=True)
+    policy, cpu, warnings = json.loads(out.stdout)
+    assert policy == 'SCHED_OTHER' and cpu == -1
+    assert any(w.startswith('cannot pin to cpu 999') for w in warnings)
+    assert any(w.startswith('no SCHED_FIFO priority 100') and 'expect millisecond stalls' in w for w in warnings)
