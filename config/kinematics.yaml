@@ -1,6 +1,16 @@
-# Kinematics node: joint limits and the constant terms of the modified DH chain (Table 4-1).
+# Kinematics: the kinematic model, joint limits and the constant terms of the modified DH chain.
 # Metres and radians. The defaults mirror acme_kinematics.JointLimits / Geometry (a test keeps
 # them equal). The workspace is the thesis' recommended one; its centre is the home pose.
+#
+# kinematic_model is the one switch that every node computing kinematics follows (kinematics,
+# bridge, sequencer; acme-cell starts them all with this file as well as their own):
+#   thesis_table_4_1  Table 4-1 as published: tilt A turns about the tool axis, so the tool axis
+#                     tilts in the x-z plane only (a fan of normals; single curvature)
+#   gimbal            the gimbal of thesis 3.3: B and A both tilt the tool axis (a cone of normals;
+#                     double curvature). See src/acme_kinematics/README.md.
+/**:
+  ros__parameters:
+    kinematic_model: thesis_table_4_1
 /**/kinematics:
   ros__parameters:
     limits:

@@ -1,9 +1,14 @@
 """Forward and inverse pose kinematics of ACME (thesis 4.3), vectorised over a leading batch axis.
 
-``fpk`` multiplies the modified DH chain of Table 4-1 (Eq. 4.1-4.3) after the CoreXY map;
-``fpk_closed_form`` is Eq. 4.13 and must agree with it. ``ipk`` is the closed form of
-Eq. 4.26-4.31 plus the checks that make it safe to command: a rigid transform, an orientation the
-two tilts can produce, and the joint limits. Metres and radians throughout.
+``fpk`` multiplies the modified DH chain of the kinematic model (Eq. 4.1-4.3 for Table 4-1) after
+the CoreXY map; ``fpk_closed_form`` is its closed form (Eq. 4.13 for Table 4-1) and must agree with
+it. ``ipk`` is the closed form of Eq. 4.26-4.31 (or the gimbal's counterpart) plus the checks that
+make it safe to command: a rigid transform, an orientation the two tilts can produce, and the joint
+limits. The model is ``geometry.model`` (see :mod:`acme_kinematics.geometry`). Metres and radians.
+
+Closed forms (c4 = cos theta4, ...; both models share the position and theta4 = atan2(r13, r33)):
+  thesis_table_4_1  R = [[-c4 s5, -c4 c5, s4], [c5, -s5, 0], [s4 s5, c5 s4, c4]],  theta5 = atan2(-r22, r21)
+  gimbal            R = [[-s4 s5, -c4, s4 c5], [c5, 0, s5], [-c4 s5, s4, c4 c5]],  theta5 = atan2(r23, hypot(r13, r33))
 """
 from dataclasses import dataclass
 import math
@@ -66,7 +71,7 @@ def _mdh(a, alpha, d, theta):
 
 
 def link_frames(q, geometry=DEFAULT_GEOMETRY):
-    """Poses of the DH frames {1}..{5} in the base frame {0} (Eq. 4.2-4.3).
+    """Poses of the DH frames {1}..{5} in the base frame {0} (Eq. 4.2-4.3 for Table 4-1).
 
     Parameters
     ----------
@@ -76,7 +81,8 @@ def link_frames(q, geometry=DEFAULT_GEOMETRY):
     Returns
     -------
     ndarray, shape (5, 4, 4) or (N, 5, 4, 4)
-        ``frames[..., i, :, :]`` is 0T(i+1); positions in m. The last one is the TCP ({5} = {TCP}).
+        ``frames[..., i, :, :]`` is 0T(i+1); positions in m. The TCP is the last one times
+        ``geometry.tool_transform`` (identity for Table 4-1, where {5} = {TCP}).
     """
     q, single = _as_batch(q, (5,), 'joint vector q')
     x, y = motors_to_xy(q[:, 1], q[:, 2])
@@ -101,27 +107,40 @@ def fpk(q, geometry=DEFAULT_GEOMETRY):
     ndarray, shape (4, 4) or (N, 4, 4)
         Homogeneous transform(s), positions in m.
     """
-    return link_frames(q, geometry)[..., -1, :, :]
+    return link_frames(q, geometry)[..., -1, :, :] @ geometry.tool_transform
+
+
+def _rotation_entries(model, c4, s4, c5, s5):
+    """Rows of the TCP rotation from the cosines and sines of the tilts (arrays of shape (N,) or scalars)."""
+    if model == 'gimbal':
+        return ((-s4 * s5, -c4, s4 * c5), (c5, 0.0 * c5, s5), (-c4 * s5, s4, c4 * c5))
+    return ((-c4 * s5, -c4 * c5, s4), (c5, -s5, 0.0 * c5), (s4 * s5, c5 * s4, c4))
+
+
+def _tilt_pairs(model, r):
+    """(sin, cos) of theta4 and of theta5, each up to a positive factor, from rotation entries r[i][j]."""
+    if model == 'gimbal':
+        return (r[0][2], r[2][2]), (r[1][2], np.hypot(r[0][2], r[2][2]))
+    return (r[0][2], r[2][2]), (-r[1][1], r[1][0])
 
 
 def fpk_closed_form(q, geometry=DEFAULT_GEOMETRY):
-    """TCP pose from Eq. 4.13 (same shapes and units as :func:`fpk`)."""
+    """TCP pose from the closed form (Eq. 4.13 for Table 4-1; same shapes and units as :func:`fpk`)."""
     q, single = _as_batch(q, (5,), 'joint vector q')
     d1, la, lb, theta4, theta5 = q.T
-    c4, s4, c5, s5 = np.cos(theta4), np.sin(theta4), np.cos(theta5), np.sin(theta5)
+    rows = _rotation_entries(geometry.model, np.cos(theta4), np.sin(theta4), np.cos(theta5), np.sin(theta5))
     x, y = motors_to_xy(la, lb)
     offset = geometry.tcp_offset_m
     T = np.zeros((len(q), 4, 4))
-    T[:, 0, :3] = np.stack([-c4 * s5, -c4 * c5, s4], axis=-1)
-    T[:, 1, :3] = np.stack([c5, -s5, np.zeros_like(c5)], axis=-1)
-    T[:, 2, :3] = np.stack([s4 * s5, c5 * s4, c4], axis=-1)
+    for i, row in enumerate(rows):
+        T[:, i, :3] = np.stack(row, axis=-1)
     T[:, :3, 3] = np.stack([x + offset[0], y + offset[1], d1 + offset[2]], axis=-1)
     T[:, 3, 3] = 1.0
     return T[0] if single else T
 
 
 def ipk_closed_form(T, geometry=DEFAULT_GEOMETRY):
-    """Joint vector(s) from Eq. 4.26-4.31 with no checks at all (the thesis' formula check).
+    """Joint vector(s) from the closed form (Eq. 4.26-4.31 for Table 4-1) with no checks at all.
 
     Parameters
     ----------
@@ -143,8 +162,8 @@ def _closed_form(T, geometry):
     x = T[:, 0, 3] - offset[0]
     y = T[:, 1, 3] - offset[1]
     la, lb = xy_to_motors(x, y)
-    return np.stack([T[:, 2, 3] - offset[2], la, lb,
-                     np.arctan2(T[:, 0, 2], T[:, 2, 2]), np.arctan2(-T[:, 1, 1], T[:, 1, 0])], axis=-1)
+    (s4, c4), (s5, c5) = _tilt_pairs(geometry.model, [[T[:, i, j] for j in range(3)] for i in range(3)])
+    return np.stack([T[:, 2, 3] - offset[2], la, lb, np.arctan2(s4, c4), np.arctan2(s5, c5)], axis=-1)
 
 
 def _check(T, q, limits, geometry):
@@ -167,12 +186,12 @@ def _check(T, q, limits, geometry):
         deviations.extend(np.abs(entries[12 + k] - (k == 3)) for k in range(4))
         rigidity_error = np.where(finite, np.maximum.reduce(deviations), np.inf)
         # Nearest tilt-reachable rotation: cos/sin of theta4 and theta5 straight from the entries
-        # that define them (Eq. 4.30-4.31); the angle between R and it is acos((tr(R^T R') - 1) / 2).
-        n4 = np.hypot(r[0][2], r[2][2])
-        n5 = np.hypot(r[1][0], r[1][1])
-        c4, s4, c5, s5 = r[2][2] / n4, r[0][2] / n4, r[1][0] / n5, -r[1][1] / n5
-        trace = (-c4 * s5 * r[0][0] - c4 * c5 * r[0][1] + s4 * r[0][2] + c5 * r[1][0] - s5 * r[1][1]
-                 + s4 * s5 * r[2][0] + c5 * s4 * r[2][1] + c4 * r[2][2])
+        # that define them (Eq. 4.30-4.31 for Table 4-1, the tool axis for the gimbal); the angle
+        # between R and it is acos((tr(R^T R') - 1) / 2).
+        (s4, c4), (s5, c5) = _tilt_pairs(geometry.model, r)
+        n4, n5 = np.hypot(s4, c4), np.hypot(s5, c5)
+        reachable = _rotation_entries(geometry.model, c4 / n4, s4 / n4, c5 / n5, s5 / n5)
+        trace = sum(reachable[i][j] * r[i][j] for i in range(3) for j in range(3))
     orientation_error = np.arccos(np.clip(np.nan_to_num((trace - 1.0) / 2.0, nan=-1.0), -1.0, 1.0))
     x, y = motors_to_xy(q[:, 1], q[:, 2])
     coords = np.stack([q[:, 0], x, y, q[:, 3], q[:, 4]], axis=-1)

@@ -4,11 +4,12 @@ Services (relative to the node's namespace):
   kinematics/fpk       acme_msgs_py/ForwardKinematics
   kinematics/ipk       acme_msgs_py/InverseKinematics
   kinematics/ipk_batch acme_msgs_py/BatchInverseKinematics
-Parameters: ``limits.*`` (JointLimits fields) and ``geometry.*`` (Geometry fields), normally from
-config/kinematics.yaml with ``--ros-args --params-file``. An out-of-range value is refused, at start
-and at run time, naming the parameter.
+Parameters: ``kinematic_model`` (``thesis_table_4_1`` or ``gimbal``), ``limits.*`` (JointLimits
+fields) and ``geometry.*`` (Geometry lengths), normally from config/kinematics.yaml with
+``--ros-args --params-file``. An out-of-range value is refused, at start and at run time, naming
+the parameter.
 """
-from dataclasses import fields
+from dataclasses import fields, replace
 import sys
 
 import numpy as np
@@ -38,18 +39,19 @@ class KinematicsNode(Node):
         defaults = {group: cls() for group, cls in _GROUPS.items()}
         for group, cls in _GROUPS.items():
             for f in fields(cls):
-                if f.name != 'tolerance':
+                if f.name not in ('tolerance', 'model'):
                     self.declare_parameter(f'{group}.{f.name}', float(getattr(defaults[group], f.name)))
+        self.declare_parameter(ak.MODEL_PARAMETER, ak.DEFAULT_MODEL)
         self._limits, self._geometry = self._build(self._parameter_values())
         self.add_on_set_parameters_callback(self.parameters_callback)
         self.create_service(ForwardKinematics, 'kinematics/fpk', self.fpk_callback)
         self.create_service(InverseKinematics, 'kinematics/ipk', self.ipk_callback)
         self.create_service(BatchInverseKinematics, 'kinematics/ipk_batch', self.ipk_batch_callback)
-        self.get_logger().info(f'kinematics ready with {self._limits}')
+        self.get_logger().info(f'kinematics ready: model {self._geometry.model}, {self._limits}')
 
     def _parameter_values(self):
         return {p.name: p.value for p in self._parameters.values()
-                if p.name.split('.')[0] in _GROUPS}
+                if p.name.split('.')[0] in _GROUPS or p.name == ak.MODEL_PARAMETER}
 
     @staticmethod
     def _build(values):
@@ -62,7 +64,11 @@ class KinematicsNode(Node):
                 built[group] = cls(**{k: float(v) for k, v in group_values.items()})
             except (TypeError, ValueError) as error:
                 raise ValueError(f'parameters {group}.*: {error}') from error
-        return built['limits'], built['geometry']
+        model = values.get(ak.MODEL_PARAMETER, ak.DEFAULT_MODEL)
+        if model not in ak.KINEMATIC_MODELS:
+            raise ValueError(f'parameter {ak.MODEL_PARAMETER}: {model!r} unknown, expected one of '
+                             f'{list(ak.KINEMATIC_MODELS)}')
+        return built['limits'], replace(built['geometry'], model=model)
 
     def parameters_callback(self, parameters):
         """Accept new limits/geometry only if the resulting set is valid."""
