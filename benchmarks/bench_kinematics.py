@@ -1,4 +1,4 @@
-"""Kinematics figures: batch IPK throughput, the per-pose Python loop, and the service round trip.
+"""Kinematics figures: batch IPK throughput (both kinematic models), the per-pose Python loop, the service round trip.
 
 The round trip is measured between two processes: the `kinematics` node runs as its own process
 (the installed console script) and this process calls kinematics/ipk from a client node.
@@ -21,12 +21,12 @@ LOOP_SIZE = 20_000
 ROUND_TRIPS = 500
 
 
-def random_reachable_poses(n, seed=0):
+def random_reachable_poses(n, seed=0, geometry=ak.Geometry()):
     rng = np.random.default_rng(seed)
     low, high = ak.JointLimits().bounds()
     c = rng.uniform(low, high, size=(n, 5))
     q = np.column_stack([c[:, 0], *ak.xy_to_motors(c[:, 1], c[:, 2]), c[:, 3], c[:, 4]])
-    return ak.fpk_closed_form(q)
+    return ak.fpk_closed_form(q, geometry)
 
 
 def best_rate(fn, count, repeats=3):
@@ -84,13 +84,19 @@ def service_round_trip_ms():
 def main():
     poses = random_reachable_poses(BATCH_SIZE)
     batch_rate = best_rate(lambda: ak.ipk(poses), BATCH_SIZE)
+    gimbal = ak.Geometry(model='gimbal')
+    gimbal_poses = random_reachable_poses(BATCH_SIZE, geometry=gimbal)
+    gimbal_rate = best_rate(lambda: ak.ipk(gimbal_poses, geometry=gimbal), BATCH_SIZE)
+    del gimbal_poses
     few = poses[:LOOP_SIZE]
     loop_rate = best_rate(lambda: [ak.ipk(T) for T in few], LOOP_SIZE, repeats=1)
     p50, p99 = service_round_trip_ms()
     print(f'batch IPK (checked, {BATCH_SIZE:,} poses): {batch_rate:,.0f} poses/s (target >= 1,000,000)')
+    print(f'  the same, gimbal model:              {gimbal_rate:,.0f} poses/s')
     print(f'per-pose Python loop:                  {loop_rate:,.0f} poses/s')
     print(f'ipk service round trip, two processes: p50 {p50:.3f} ms, p99 {p99:.3f} ms (target p50 <= 2 ms)')
-    print(json.dumps({'ipk_batch_poses_per_s': round(batch_rate), 'ipk_loop_poses_per_s': round(loop_rate),
+    print(json.dumps({'ipk_batch_poses_per_s': round(batch_rate), 'ipk_batch_gimbal_poses_per_s': round(gimbal_rate),
+                      'ipk_loop_poses_per_s': round(loop_rate),
                       'ipk_service_p50_ms': round(p50, 3), 'ipk_service_p99_ms': round(p99, 3)}))
 
 

@@ -21,6 +21,8 @@ setup(
         'console_scripts': [
             'kinematics = acme_kinematics.kinematics_node:main',
             'acme-kinematics = acme_kinematics.kinematics_node:main',
+            'reachable_normals = acme_kinematics.reach_cli:main',
+            'acme-reachable-normals = acme_kinematics.reach_cli:main',
         ],
     },
 )

@@ -9,13 +9,29 @@ from acme_avc.structure import StructureParams
 from acme_avc.structure.bodies import link_frames, place_bodies
 
 
-@pytest.mark.parametrize('seed', range(5))
-def test_last_link_frame_is_the_tcp_pose(seed):
+GIMBAL = ak.Geometry(model='gimbal')
+
+
+@pytest.mark.parametrize('geometry', [ak.Geometry(), GIMBAL], ids=ak.KINEMATIC_MODELS)
+@pytest.mark.parametrize('seed', range(3))
+def test_last_link_frame_is_the_tcp_pose(seed, geometry):
     rng = np.random.default_rng(seed)
     low, high = ak.JointLimits().bounds()
     d1, x, y, t4, t5 = rng.uniform(low, high)
     q = np.array([d1, *ak.xy_to_motors(x, y), t4, t5])
-    np.testing.assert_allclose(link_frames(q)[4], ak.fpk(q), atol=1e-12)
+    np.testing.assert_allclose(link_frames(q, geometry)[4] @ geometry.tool_transform, ak.fpk(q, geometry), atol=1e-12)
+
+
+def test_gimbal_tilt_a_swings_the_drill_off_the_x_z_plane_and_the_table_only_spins_it():
+    params, theta = StructureParams(), math.radians(10.0)
+    q = np.array([*ak.HOME_Q[:3], 0.0, theta])
+    np.testing.assert_allclose(place_bodies(None, params, GIMBAL)['a_rotation'].com_m,
+                               place_bodies(None, params)['a_rotation'].com_m, atol=1e-12)  # same at zero tilt
+    gimbal = place_bodies(q, params, GIMBAL)['a_rotation'].com_m - ak.fpk(q, GIMBAL)[:3, 3]
+    assert gimbal @ ak.fpk(q, GIMBAL)[:3, 2] == pytest.approx(0.2445)
+    assert gimbal[1] == pytest.approx(0.2445 * math.sin(theta), abs=0.004)
+    table = place_bodies(q, params)['a_rotation'].com_m - ak.fpk(q)[:3, 3]
+    assert table[2] == pytest.approx(0.2445) and abs(table[1]) < 0.004  # spun about the vertical tool axis
 
 
 def test_drill_centre_of_mass_is_up_the_tool_axis_and_follows_the_tilt():

@@ -16,11 +16,15 @@ from acme_msgs_py.srv import BatchInverseKinematics, ForwardKinematics, InverseK
 NAMESPACE = '/acme_test'
 
 
-@pytest.fixture
-def graph(tmp_path):
+PARAMS = '/**/kinematics:\n  ros__parameters:\n    limits:\n      x_max_m: 0.25\n'
+GIMBAL_PARAMS = '/**:\n  ros__parameters:\n    kinematic_model: gimbal\n'
+
+
+@pytest.fixture(params=[PARAMS])
+def graph(tmp_path, request):
     """A kinematics node (limits from a params file) and a client node, spun in a background thread."""
     params = tmp_path / 'kinematics.yaml'
-    params.write_text('/**/kinematics:\n  ros__parameters:\n    limits:\n      x_max_m: 0.25\n')
+    params.write_text(request.param)
     context = rclpy.Context()
     rclpy.init(context=context, args=['--ros-args', '--params-file', str(params), '-r', f'__ns:={NAMESPACE}'])
     server = KinematicsNode(context=context)
@@ -103,3 +107,20 @@ def test_out_of_range_parameter_is_refused_at_run_time(graph):
     (result,) = server.set_parameters([Parameter('limits.tilt_max_rad', value=3.0)])
     assert not result.successful and 'tilt_max_rad in (0, pi/2) expected' in result.reason
     assert server.get_parameter('limits.tilt_max_rad').value == pytest.approx(math.radians(10))
+    (result,) = server.set_parameters([Parameter('kinematic_model', value='cardan')])
+    assert not result.successful and "kinematic_model: 'cardan' unknown" in result.reason
+
+
+@pytest.mark.parametrize('graph', [GIMBAL_PARAMS], indirect=True)
+def test_services_follow_the_model_of_the_params_file(graph):
+    server, client = graph
+    assert server.get_parameter('kinematic_model').value == 'gimbal'
+    gimbal = ak.Geometry(model='gimbal')
+    leaning_along_y = ak.pose_from_point_normal((0.29, 0.28, -0.01), (0.0, 0.1, 1.0), geometry=gimbal)
+    response = call(client, InverseKinematics, 'kinematics/ipk', InverseKinematics.Request(pose=matrix_to_pose(leaning_along_y)))
+    assert response.success, response.message
+    np.testing.assert_allclose(joint_state_to_vector(response.joint_state)[3:], (0.0, math.atan(0.1)), atol=1e-9)
+    q = np.array([0.05, 0.0275, 0.2395, 0.1, -0.05])
+    response = call(client, ForwardKinematics, 'kinematics/fpk',
+                    ForwardKinematics.Request(joint_state=joint_vector_to_state(q)))
+    np.testing.assert_allclose(pose_to_matrix(response.pose), ak.fpk(q, gimbal), atol=1e-9)

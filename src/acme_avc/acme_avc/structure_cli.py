@@ -50,6 +50,14 @@ def _load_params(path):
     return StructureParams.from_yaml(path), path
 
 
+def _load_geometry():
+    """The kinematic model of config/kinematics.yaml (found as every ACME program finds it), else Table 4-1."""
+    try:
+        return ak.load_config().geometry
+    except FileNotFoundError:
+        return ak.Geometry()
+
+
 def _section(title):
     print(f'\n== {title}')
 
@@ -111,7 +119,7 @@ def _step(model):
     return spectrum, pairs
 
 
-def _newton_euler(params):
+def _newton_euler(params, geometry):
     _section('Newton-Euler (rigid) efforts of moves at the speed limits, gravity towards the panel, vs Table 3-4')
     low, high = ak.JointLimits().bounds()
     corner_lo = np.array([high[0], *ak.xy_to_motors(low[1], low[2]), -high[3], -high[4]])
@@ -132,7 +140,7 @@ def _newton_euler(params):
     checks, binding = {}, []
     for label, q0, q1, duration, within_speed in moves:
         t, q, qd, qdd = ne.minimum_jerk(q0, q1, duration, 0.01)
-        efforts = ne.inverse_dynamics(q, qd, qdd, params)
+        efforts = ne.inverse_dynamics(q, qd, qdd, params, geometry=geometry)
         check = efforts.check_limits()
         checks[label] = check
         if within_speed:
@@ -140,7 +148,8 @@ def _newton_euler(params):
         print(f'  {label} ({duration:.2f} s): {check}; Z force {efforts.z_force_n.min():.1f}..'
               f'{efforts.z_force_n.max():.1f} N; motor A/B peak {np.abs(efforts.motor_a_force_n).max():.2f} / '
               f'{np.abs(efforts.motor_b_force_n).max():.2f} N')
-    drilling = ne.inverse_dynamics(ak.HOME_Q, np.zeros(5), np.zeros(5), params, nose_force_n=(45.0, 0.0, 700.0))
+    drilling = ne.inverse_dynamics(ak.HOME_Q, np.zeros(5), np.zeros(5), params, nose_force_n=(45.0, 0.0, 700.0),
+                                   geometry=geometry)
     check = drilling.check_limits()
     checks['holding 45 N X + 700 N Z at the nose'] = check
     binding.append(check)
@@ -260,19 +269,21 @@ def main(argv=None):
     args = _parse(argv)
     try:
         params, source = _load_params(args.config)
-        model = StructuralModel(args.q, extra_nose_mass_kg=args.extra_nose_mass_kg, params=params)
+        geometry = _load_geometry()
+        model = StructuralModel(args.q, extra_nose_mass_kg=args.extra_nose_mass_kg, params=params, geometry=geometry)
     except (OSError, ValueError) as error:
         print(f'acme-structure: {error}', file=sys.stderr)
         return 2
     print(f'ACME structural model at q = {np.round(model.q, 4).tolist()} (m, rad), nose at '
           f'{np.round(model.nose_m, 4).tolist()} m, extra nose mass {model.extra_nose_mass_kg} kg; '
-          f'{len(model.mass_matrix)} DoF, {2 * len(model.mass_matrix)} states; parameters from {source}')
+          f'{len(model.mass_matrix)} DoF, {2 * len(model.mass_matrix)} states; parameters from {source}; '
+          f'kinematic model {geometry.model}')
     _modes(model)
     matches = _resonances(model)
     quasi, dynamic = _quasi_static(model)
     cases = _sensitivity(args, params)
     spectrum, pairs = _step(model)
-    checks, binding_checks = _newton_euler(params)
+    checks, binding_checks = _newton_euler(params, geometry)
     paths = [] if args.no_plots else _plots(args.out, model, quasi, dynamic, cases, spectrum)
     for path in paths:
         print(f'wrote {path}')

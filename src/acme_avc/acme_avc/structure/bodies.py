@@ -1,11 +1,13 @@
 """ACME's five bodies placed in the base frame {0} for a joint vector q.
 
-The link frames are those of the modified DH chain of Table 4-1 (the constants come from
-``acme_kinematics.Geometry``, so the structure and the kinematics cannot disagree); Table 4-2's
-centres of mass and principal axes are attached to them as described in
+The link frames are those of the modified DH chain of the kinematic model in use (an
+``acme_kinematics.Geometry``: Table 4-1 by default, or the gimbal, whose A body turns about the
+gimbal's A axis instead of the tool axis), so the structure and the kinematics cannot disagree;
+Table 4-2's centres of mass and principal axes are attached to them as described in
 :mod:`acme_avc.structure.params`. Metres, radians, kilograms.
 """
 from dataclasses import dataclass
+import functools
 
 import numpy as np
 
@@ -40,26 +42,25 @@ def as_joint_vector(q):
     return q
 
 
-def link_frames(q):
+def link_frames(q, geometry=ak.Geometry()):
     """Transforms 0_T_i of the link frames {1}..{5}, shape (5, 4, 4), for q (5,) or None (home pose).
 
-    ``0_T_5`` equals ``acme_kinematics.fpk(q)``; see ``acme_kinematics.link_frames``.
+    ``0_T_5`` times ``geometry.tool_transform`` equals ``acme_kinematics.fpk(q, geometry)``; see
+    ``acme_kinematics.link_frames``.
     """
-    return ak.link_frames(as_joint_vector(q))
+    return ak.link_frames(as_joint_vector(q), geometry)
 
 
-def _cad_rotations():
+@functools.lru_cache(maxsize=None)
+def _cad_rotations(geometry):
     """Constant rotations from each link frame to its body's Table 4-2 axes (identity but for the tilt bodies,
-    whose CAD axes are those of {3} at zero tilt)."""
-    zero = link_frames(np.zeros(5))
+    whose CAD axes are those of {3} at zero tilt, whatever the model's frames {4} and {5})."""
+    zero = link_frames(np.zeros(5), geometry)
     return {name: (zero[link - 1, :3, :3].T @ zero[2, :3, :3] if link >= 4 else np.eye(3))
             for name, link in _BODY_LINK.items()}
 
 
-_CAD_ROTATIONS = _cad_rotations()
-
-
-def place_bodies(q, params):
+def place_bodies(q, params, geometry=ak.Geometry()):
     """The five Table 4-2 bodies placed at pose q.
 
     Parameters
@@ -67,17 +68,20 @@ def place_bodies(q, params):
     q : array_like, shape (5,) or None
         Joint vector in m and rad; None for the home pose.
     params : StructureParams
+    geometry : acme_kinematics.Geometry
+        The kinematic model and its lengths (default: Table 4-1).
 
     Returns
     -------
     dict of str to PlacedBody
         Keyed by :data:`acme_avc.structure.params.BODY_NAMES`, in that order.
     """
-    frames = link_frames(q)
+    frames = link_frames(q, geometry)
+    cad_rotations = _cad_rotations(geometry)
     placed = {}
     for name in BODY_NAMES:
         body = params.body(name)
-        R = frames[_BODY_LINK[name] - 1, :3, :3] @ _CAD_ROTATIONS[name]
+        R = frames[_BODY_LINK[name] - 1, :3, :3] @ cad_rotations[name]
         origin = frames[_BODY_LINK[name] - 1, :3, 3]
         placed[name] = PlacedBody(name, body.mass_kg, origin + R @ np.asarray(body.com_m),
                                   R @ np.diag(body.principal_inertia_kg_m2) @ R.T)

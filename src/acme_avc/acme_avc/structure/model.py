@@ -22,6 +22,8 @@ import scipy.linalg
 import scipy.signal
 import control
 
+import acme_kinematics as ak
+
 from .bodies import as_joint_vector, link_frames, place_bodies
 from .params import StructureParams
 
@@ -61,21 +63,26 @@ class StructuralModel:
         Multipliers on every stiffness and every damping of ``params`` (sensitivity studies).
     params : StructureParams, optional
         Bodies and joints; None uses the thesis' Tables 4-2 and 4-3.
+    geometry : acme_kinematics.Geometry, optional
+        Kinematic model and lengths placing the bodies; None is Table 4-1
+        (``acme_kinematics.load_config().geometry`` follows config/kinematics.yaml).
 
     Notes
     -----
     States are ``[u, du/dt]`` with ``u`` the eight :data:`DOF_NAMES` (m and rad).
     """
 
-    def __init__(self, q=None, extra_nose_mass_kg=0.0, stiffness_scale=1.0, damping_scale=1.0, params=None):
+    def __init__(self, q=None, extra_nose_mass_kg=0.0, stiffness_scale=1.0, damping_scale=1.0, params=None,
+                 geometry=None):
         if not (math.isfinite(extra_nose_mass_kg) and extra_nose_mass_kg >= 0.0):
             raise ValueError(f'extra_nose_mass_kg >= 0 expected, got {extra_nose_mass_kg}')
         self.q = as_joint_vector(q)
+        self.geometry = geometry or ak.Geometry()
         self.extra_nose_mass_kg = float(extra_nose_mass_kg)
         self.params = (params or StructureParams()).scaled(stiffness_scale, damping_scale)
         cups = np.asarray(self.params.cup_positions_xy_m)
         self.reference_point_m = np.array([*cups.mean(axis=0), self.params.cup_plane_z_m])
-        self.nose_m = link_frames(self.q)[4, :3, 3]
+        self.nose_m = link_frames(self.q, self.geometry)[4, :3, 3]
         self.nose_jacobian = self._point_jacobian(self.nose_m, ('y', 'x'))
         self.mass_matrix = self._mass_matrix()
         # Springs as rows of G (elongation = G u), their stiffness and damping, and named groups of rows.
@@ -101,7 +108,7 @@ class StructuralModel:
         M = np.zeros((n, n))
         J_rot = np.zeros((3, n))
         J_rot[:, 3:6] = np.eye(3)
-        for name, body in place_bodies(self.q, self.params).items():
+        for name, body in place_bodies(self.q, self.params, self.geometry).items():
             joints = tuple(j for j, carried in (('y', _CARRIED_BY_Y), ('x', _CARRIED_BY_X)) if name in carried)
             J = self._point_jacobian(body.com_m, joints)
             M += body.mass_kg * J.T @ J + J_rot.T @ body.inertia_kg_m2 @ J_rot

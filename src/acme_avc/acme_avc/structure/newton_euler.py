@@ -116,7 +116,8 @@ def _as_trajectory(name, value, n=None):
     return value
 
 
-def inverse_dynamics(q, qd, qdd, params=None, gravity_m_s2=GRAVITY_TOWARDS_PANEL_M_S2, nose_force_n=None):
+def inverse_dynamics(q, qd, qdd, params=None, gravity_m_s2=GRAVITY_TOWARDS_PANEL_M_S2, nose_force_n=None,
+                     geometry=ak.Geometry()):
     """Joint forces and torques that drive the rigid ACME along a trajectory.
 
     Parameters
@@ -130,6 +131,8 @@ def inverse_dynamics(q, qd, qdd, params=None, gravity_m_s2=GRAVITY_TOWARDS_PANEL
         Gravity in {0}, m/s^2; default a horizontal panel below ACME.
     nose_force_n : array_like, shape (N, 3) or (3,), optional
         Force the panel or the process applies to the nose, in {0}, N.
+    geometry : acme_kinematics.Geometry
+        Kinematic model and lengths (default: Table 4-1); the tilt A torque is about its A axis.
 
     Returns
     -------
@@ -148,8 +151,8 @@ def inverse_dynamics(q, qd, qdd, params=None, gravity_m_s2=GRAVITY_TOWARDS_PANEL
     efforts = np.empty((len(q), 5))
     z = np.array([0.0, 0.0, 1.0])
     for k in range(len(q)):
-        frames = link_frames(q[k])
-        bodies = place_bodies(q[k], params)
+        frames = link_frames(q[k], geometry)
+        bodies = place_bodies(q[k], params, geometry)
         # Link i's frame, its parent's, and the body data in link coordinates.
         R = [np.eye(3)] + [frames[i, :3, :3] for i in range(5)]
         o = [np.zeros(3)] + [frames[i, :3, 3] for i in range(5)]
