@@ -3,7 +3,7 @@
 SHELL := /bin/bash
 VENV := .venv
 PY := $(VENV)/bin/python
-PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc
+PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description
 INTERFACE_SOURCES := $(wildcard src/acme_msgs_py/msg/*.msg src/acme_msgs_py/srv/*.srv \
 	src/acme_msgs_py/action/*.action src/acme_msgs_py/acme_msgs_py/*.py) \
 	src/acme_msgs_py/CMakeLists.txt src/acme_msgs_py/package.xml $(wildcard config/*.yaml)

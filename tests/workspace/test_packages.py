@@ -7,7 +7,7 @@ import pytest
 from catkin_pkg.package import parse_package
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-PACKAGES = ['acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'acme_sequencer', 'acme_avc']
+PACKAGES = ['acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'acme_sequencer', 'acme_avc', 'acme_description']
 PYTHON_PACKAGES = PACKAGES[1:]
 
 
@@ -53,7 +53,8 @@ def test_imported_ros_packages_are_declared(name):
     declared = {d.name for d in parse_package(str(ROOT / 'src' / name / 'package.xml')).exec_depends}
     ros_packages = {'rclpy', 'acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'sensor_msgs', 'geometry_msgs',
                     'diagnostic_msgs', 'std_srvs', 'std_msgs', 'rosgraph_msgs', 'lifecycle_msgs',
-                    'builtin_interfaces', 'rcl_interfaces', 'action_msgs'}
+                    'builtin_interfaces', 'rcl_interfaces', 'action_msgs', 'acme_avc', 'acme_description', 'tf2_msgs',
+                    'ur_msgs', 'ur_dashboard_msgs'}
     imported = set()
     for source in (ROOT / 'src' / name / name).rglob('*.py'):
         for node in ast.walk(ast.parse(source.read_text())):
