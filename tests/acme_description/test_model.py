@@ -46,6 +46,21 @@ def test_chain_equals_fpk_on_random_joints(urdf):
     assert worst < 1e-9
 
 
+def test_gimbal_model_urdf_equals_its_fpk(tmp_path):
+    from acme_description.config import load_kinematic_model
+    config = tmp_path / 'kinematics.yaml'
+    config.write_text((ROOT / 'config' / 'kinematics.yaml').read_text().replace(
+        'kinematic_model: thesis_table_4_1', 'kinematic_model: gimbal'))
+    geometry, limits = load_kinematic_model(config)
+    assert geometry.model == 'gimbal'
+    urdf = _load(robot_description(geometry, limits))
+    worst = 0.0
+    for q in _random_q(50):
+        urdf.update_cfg(dict(zip(URDF_JOINT_NAMES, axis_coordinates(q))))
+        worst = max(worst, np.abs(urdf.get_transform('acme_tcp', 'acme_base') - ak.fpk(q, geometry)).max())
+    assert worst < 1e-9
+
+
 def test_thesis_home_pose_through_the_urdf(urdf):
     urdf.update_cfg(dict(zip(URDF_JOINT_NAMES, axis_coordinates(ak.HOME_Q))))
     # The thesis prints (0.2944, 0.2855, 0.0183), rounded to 0.1 mm.

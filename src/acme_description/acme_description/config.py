@@ -57,17 +57,15 @@ def _node_section(path, node):
 
 
 def load_kinematic_model(path=None):
-    """(Geometry, JointLimits) of ``config/kinematics.yaml`` (or ``path``); the defaults if no file is found."""
+    """(Geometry, JointLimits) of ``config/kinematics.yaml`` (or ``path``), its ``kinematic_model`` included;
+    the defaults if no file is found."""
     try:
-        path = path or find_config('kinematics.yaml')
+        config = ak.load_config(path)
     except FileNotFoundError:
+        if path:
+            raise
         return ak.Geometry(), ak.JointLimits()
-    section = _node_section(path, 'kinematics')
-    try:
-        return (ak.Geometry(**{k: float(v) for k, v in section.get('geometry', {}).items()}),
-                ak.JointLimits.from_mapping(section.get('limits', {})))
-    except (TypeError, ValueError) as error:
-        raise ValueError(f'{path}: {error}') from None
+    return config.geometry, config.limits
 
 
 def load_description_settings(path=None):

@@ -11,7 +11,8 @@ placed as ``acme_avc.structure`` places them. Metres, radians, kilograms.
 Tree: ``acme_mount`` (attach it to the cobot's ``tool0``) -> fixed ``mount`` transform ->
 ``acme_base`` ({0}) -> Z -> ``acme_z_link`` ({1}, the frame) -> Y -> ``acme_y_carriage`` ({2})
 -> X -> ``acme_x_carriage`` ({3}) -> tilt B -> ``acme_tilt_b_link`` ({4}) -> tilt A ->
-``acme_tilt_a_link`` ({5}) -> fixed identity -> ``acme_tcp`` (the nose point, {TCP} = {5}).
+``acme_tilt_a_link`` ({5}) -> fixed ``geometry.tool_transform`` -> ``acme_tcp`` (the nose point; identity
+for Table 4-1, where {TCP} = {5}, a rotation for the gimbal model).
 """
 from dataclasses import dataclass
 import math
@@ -249,6 +250,6 @@ def robot_description(geometry=ak.Geometry(), limits=ak.JointLimits(), mount=Mou
                    f'    <limit lower="{_number(joint.lower)}" upper="{_number(joint.upper)}" '
                    f'velocity="{_number(joint.velocity)}" effort="{_number(joint.effort)}"/>\n  </joint>\n')
     out.append(f'  <joint name="{prefix}acme_tcp_joint" type="fixed">\n    <parent link="{prefix + LINK_NAMES[-1]}"/>\n'
-               f'    <child link="{prefix + TCP_LINK}"/>\n{_origin(np.eye(4), "    ")}  </joint>\n')
+               f'    <child link="{prefix + TCP_LINK}"/>\n{_origin(geometry.tool_transform, "    ")}  </joint>\n')
     out.append('</robot>\n')
     return ''.join(out)
