@@ -24,7 +24,7 @@ from acme_hw_bridge.serial.dynamixel import BridgePortHandler, DynamixelBus, Dyn
 from acme_hw_bridge.serial.emulators.testing import emulated_machine
 from acme_hw_bridge.serial.io_link import IoBoardLink, IoBoardTimeout
 from acme_hw_bridge.serial.port import open_serial_port
-from acme_hw_bridge.serial_backend import SerialBackend
+from acme_hw_bridge.serial.backend import SerialBackend
 
 SPEEDS = (0.010, 0.062, 0.062, 0.5, 0.5)
 

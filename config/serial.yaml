@@ -1,6 +1,6 @@
 # Serial backend of the bridge (issue 3): ports, baud rates, servo IDs, unit scales, tolerances.
 # ROS params file of the `bridge` node; every `serial.*` name is a field of
-# acme_hw_bridge.serial_backend.SerialConfig (serial.dynamixel.port -> dynamixel_port).
+# acme_hw_bridge.serial.backend.SerialConfig (serial.dynamixel.port -> dynamixel_port).
 # Use it together with the bridge's own file:
 #   acme-bridge --ros-args -r __ns:=/acme --params-file config/serial.yaml -p autostart:=true
 # SI units. Per-servo arrays are in the order (corexy_a, corexy_b, tilt_b, tilt_a).

@@ -11,7 +11,7 @@ import pytest
 from acme_hw_bridge import backend as api
 from acme_hw_bridge.serial.dynamixel import HardwareError
 from acme_hw_bridge.serial.emulators.testing import emulated_machine, wait_until
-from acme_hw_bridge.serial_backend import SerialBackend, SerialConfig
+from acme_hw_bridge.serial.backend import SerialBackend, SerialConfig
 
 HOME = (0.076, 0.0275, 0.2395, 0.0, 0.0)
 SPEEDS = (0.010, 0.062, 0.062, 0.5, 0.5)
@@ -189,7 +189,7 @@ def test_close_turns_the_drill_off(machine, backend):
 CRASHING_BRIDGE = '''
 import json, sys
 from acme_hw_bridge import backend as api
-from acme_hw_bridge.serial_backend import SerialBackend, SerialConfig
+from acme_hw_bridge.serial.backend import SerialBackend, SerialConfig
 config = SerialConfig(**json.loads(sys.argv[1]))
 backend = SerialBackend(config)
 backend.open()

@@ -1,6 +1,6 @@
 """The backend contract: the one interface the `sim` and `serial` backends of the bridge implement.
 
-The bridge node (`bridge_node.py`) and the interlocks (`interlocks.py`) only ever talk to a
+The bridge (`control.py`, `motion.py`, `commands.py`) and the interlocks (`interlocks.py`) only ever talk to a
 :class:`Backend`. A backend owns the machine's I/O (or the simulated machine) and its own worker
 thread(s); every method here is non-blocking and thread-safe.
 

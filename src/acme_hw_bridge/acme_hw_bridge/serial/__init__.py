@@ -2,6 +2,7 @@
 
 Pure modules (no rclpy, no *_msgs):
 
+- `backend`: `SerialBackend`, the bridge backend over both devices (one worker thread each).
 - `io_board`: codec and byte-fed framer of the I/O-board protocol (PROTOCOL.md).
 - `dynamixel`: control table of the X-series servos and `DynamixelBus` over the ROBOTIS SDK.
 - `io_link`: request/response transport of the I/O-board protocol over an injected port.

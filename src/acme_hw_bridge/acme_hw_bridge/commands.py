@@ -1,0 +1,221 @@
+"""The bridge's commands: the ``move_to`` action and the ``vacuum``, ``drill``, ``home``, ``stop_all``
+and ``inject_fault`` services.
+
+Every handler takes the control loop's lock, passes the interlocks, then talks to the backend;
+a refusal answers with the reason (``<command> refused: ...``) and changes nothing.
+"""
+from __future__ import annotations
+
+import math
+
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
+from std_srvs.srv import SetBool, Trigger
+
+import acme_kinematics as ak
+from acme_msgs_py.action import MoveTo
+from acme_msgs_py.conversions import joint_vector_to_state, pose_to_matrix
+from acme_msgs_py.joints import JOINT_NAMES
+from acme_msgs_py.srv import InjectFault
+
+from .backend import BackendError, FaultInjection, FaultKind, MachineState
+from .control import ControlLoop
+from .interlocks import CommandRefusedError
+from .motion import MotionExecutor
+from .stamps import to_stamp
+
+__all__ = ['CommandInterfaces']
+
+
+class CommandInterfaces:
+    """Creates the bridge's action server and services on ``node`` and answers them.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+    control : ControlLoop
+    motion : MotionExecutor
+    """
+
+    def __init__(self, node, control: ControlLoop, motion: MotionExecutor):
+        self._logger = node.get_logger()
+        self._control, self._motion = control, motion
+        group = ReentrantCallbackGroup()
+        self._action_server = ActionServer(
+            node, MoveTo, 'move_to', execute_callback=self._execute_move,
+            goal_callback=lambda goal: GoalResponse.ACCEPT,
+            cancel_callback=lambda goal_handle: CancelResponse.ACCEPT, callback_group=group)
+        node.create_service(SetBool, 'vacuum', self._on_vacuum, callback_group=group)
+        node.create_service(SetBool, 'drill', self._on_drill, callback_group=group)
+        node.create_service(Trigger, 'home', self._on_home, callback_group=group)
+        node.create_service(Trigger, 'stop_all', self._on_stop_all, callback_group=group)
+        node.create_service(InjectFault, 'inject_fault', self._on_inject_fault, callback_group=group)
+
+    # ---------------------------------------------------------------- services
+    def _on_vacuum(self, request, response):
+        """Venturi valve on/off (refused off while pressed or drilling)."""
+        c = self._control
+        with c.lock:
+            try:
+                state = c.require_active()
+                c.interlocks.check_vacuum(state, request.data)
+                c.backend.set_vacuum(request.data)
+            except (CommandRefusedError, BackendError) as exc:
+                return self._refuse(response, 'vacuum', exc)
+        response.success, response.message = True, f'vacuum valve {"open" if request.data else "closed"}'
+        return response
+
+    def _on_drill(self, request, response):
+        """Drill solenoid on (interlocked) or off (always)."""
+        c = self._control
+        with c.lock:
+            try:
+                if request.data:
+                    state = c.require_active()
+                    c.interlocks.check_drill(state, True)
+                elif c.backend is None:
+                    raise CommandRefusedError('bridge is not configured: no backend')
+                c.backend.set_drill(request.data)
+            except (CommandRefusedError, BackendError) as exc:
+                return self._refuse(response, 'drill', exc)
+        response.success, response.message = True, f'drill {"on" if request.data else "off"}'
+        return response
+
+    def _on_stop_all(self, request, response):
+        """Drill off, brake, Z retracted; answers at once."""
+        c = self._control
+        with c.lock:
+            if c.backend is None:
+                return self._refuse(response, 'stop_all', CommandRefusedError('bridge is not configured'))
+            reaction = c.make_safe('stop_all')
+        self._logger.warning(f'stop_all: {reaction}')
+        response.success, response.message = True, f'stopped: {reaction}'
+        return response
+
+    def _on_home(self, request, response):
+        """Drill off, reset faults whose cause is gone, Z up, then X-Y and tilts home."""
+        c = self._control
+        with c.lock:
+            try:
+                c.require_active()
+                c.take_motion('home requested')
+                c.backend.set_drill(False)
+                c.backend.clear_faults()
+            except (CommandRefusedError, BackendError) as exc:
+                return self._refuse(response, 'home', exc)
+        c.wait_for_tick(1.0)
+        c.wait_for_tick(1.0)
+        with c.lock:
+            remaining = c.interlocks.reset()
+        success, message = self._motion.run(tuple(ak.HOME_Q), 1.0, 0.0, None)
+        if remaining:
+            success = False
+            message = f'{message}; faults still latched: {", ".join(str(f) for f in remaining)}'
+        response.success, response.message = success, message
+        self._log_outcome('home', success, message)
+        return response
+
+    def _on_inject_fault(self, request, response):
+        """Inject a fault into the simulated machine."""
+        c = self._control
+        with c.lock:
+            try:
+                backend = c.require_backend()
+                try:
+                    kind = FaultKind(request.fault)
+                except ValueError:
+                    raise CommandRefusedError(f'fault: expected one of {[k.value for k in FaultKind]}, '
+                                              f'got {request.fault!r}') from None
+                if not (math.isfinite(request.delay) and request.delay >= 0.0):
+                    raise CommandRefusedError(f'delay: expected a time >= 0 s, got {request.delay}')
+                start = backend.now_s() + request.delay
+                backend.inject_fault(FaultInjection(kind, request.target, request.magnitude, start))
+            except (CommandRefusedError, BackendError, ValueError) as exc:
+                return self._refuse(response, 'inject_fault', exc)
+        message = f'{kind.value} {request.target} injected at t={start:.3f} s'.replace('  ', ' ')
+        self._logger.warning(f'inject_fault: {message}')
+        response.success, response.message = True, message
+        return response
+
+    def _log_outcome(self, what: str, success: bool, message: str) -> None:
+        # rclpy wants one severity per call site, hence two calls.
+        if success:
+            self._logger.info(f'{what}: {message}')
+        else:
+            self._logger.warning(f'{what}: {message}')
+
+    def _refuse(self, response, what: str, exc: Exception):
+        response.success, response.message = False, f'{what} refused: {exc}'
+        self._logger.warning(response.message)
+        return response
+
+    # ---------------------------------------------------------------- move_to
+    def _execute_move(self, goal_handle):
+        """Run one move_to goal (phases, guarded press, feedback, cancel)."""
+        goal = goal_handle.request
+        result = MoveTo.Result()
+        c = self._control
+        try:
+            with c.lock:
+                state = c.require_active()
+                target = _goal_target(goal, state, c.interlocks.config.limits)
+        except (CommandRefusedError, ValueError) as exc:
+            return self._finish(goal_handle, result, False, f'move_to refused: {exc}')
+        success, message = self._motion.run(target, goal.speed_scale, goal.stop_at_clamp_force,
+                                            _MoveRequester(goal_handle))
+        return self._finish(goal_handle, result, success, message)
+
+    def _finish(self, goal_handle, result, success: bool, message: str):
+        state = self._control.state
+        if state is not None:
+            result.final_state = joint_vector_to_state(state.joints.position, to_stamp(state.joints.stamp_s))
+            result.clamp_force = state.load_cell.force_n
+        result.success, result.message = success, message
+        if goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        elif success:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        self._log_outcome('move_to', success, message)
+        return result
+
+
+class _MoveRequester:
+    """A move_to goal handle as the motion executor's requester (cancel flag, feedback)."""
+
+    def __init__(self, goal_handle):
+        self._goal_handle = goal_handle
+
+    @property
+    def is_cancel_requested(self) -> bool:
+        return self._goal_handle.is_cancel_requested
+
+    def publish_feedback(self, state: MachineState, remaining: float) -> None:
+        self._goal_handle.publish_feedback(MoveTo.Feedback(
+            current=joint_vector_to_state(state.joints.position, to_stamp(state.joints.stamp_s),
+                                          state.joints.velocity),
+            remaining=remaining, clamp_force=state.load_cell.force_n))
+
+
+def _goal_target(goal, state: MachineState, limits: ak.JointLimits) -> tuple[float, ...]:
+    """The five-joint target of a move_to goal (JOINT: named joints, the others hold; CARTESIAN: IPK)."""
+    current = list(state.joints.position)
+    if goal.mode == MoveTo.Goal.CARTESIAN:
+        try:
+            return tuple(float(v) for v in ak.ipk(pose_to_matrix(goal.tcp_target), limits))
+        except ak.UnreachablePoseError as exc:
+            raise CommandRefusedError(f'tcp_target unreachable: {exc}') from None
+    if goal.mode != MoveTo.Goal.JOINT:
+        raise CommandRefusedError(f'mode: expected JOINT (0) or CARTESIAN (1), got {goal.mode}')
+    names, positions = list(goal.joint_target.name), list(goal.joint_target.position)
+    if not names:
+        names = list(JOINT_NAMES) if len(positions) == len(JOINT_NAMES) else names
+    if len(names) != len(positions) or not names:
+        raise CommandRefusedError(f'joint_target: expected one position per name (or 5 unnamed), '
+                                  f'got {len(names)} names and {len(positions)} positions')
+    for name, value in zip(names, positions):
+        if name not in JOINT_NAMES:
+            raise CommandRefusedError(f'joint_target: unknown joint {name!r}; expected some of {JOINT_NAMES}')
+        current[JOINT_NAMES.index(name)] = float(value)
+    return tuple(current)

@@ -1,0 +1,224 @@
+"""The bridge's control loop (pure: no rclpy): read the machine, supervise it, make it safe.
+
+:class:`ControlLoop` owns the open backend, the interlocks and the latest machine state, all
+behind one lock that every command handler takes too. Its thread ticks at a fixed wall period
+(its own thread, so a busy executor never delays it): read the backend, feed the interlocks,
+answer each newly latched fault with the safe reaction, finish a pending brake-then-retract,
+hand the state to the publishers, wake whoever waits for a tick.
+
+The safe reaction (:meth:`ControlLoop.make_safe`) is the one every cancel, fault, stop and exit
+path uses: end the running motion, drill off, brake X-Y and tilts, and once they have braked
+(or after :data:`BRAKE_TIMEOUT_S`) retract Z while the rest holds.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+
+from .backend import Backend, BackendError, Fault, ForceSample, MachineState
+from .interlocks import CommandRefusedError, Interlocks
+
+__all__ = ['ControlLoop', 'BRAKED_VELOCITY', 'BRAKE_TIMEOUT_S']
+
+BRAKED_VELOCITY = 1e-3          # m/s, rad/s: servos count as stopped below this
+BRAKE_TIMEOUT_S = 0.5           # s of backend time to wait for the brake before retracting anyway
+
+#: publish(state, force_samples, now_s), called by every tick with the lock held.
+PublishFn = Callable[[MachineState, list[ForceSample], float], None]
+
+
+class ControlLoop:
+    """Backend, interlocks and machine state under one lock; the control tick and the safe reaction.
+
+    Parameters
+    ----------
+    logger
+        Anything with ``info``, ``warning`` and ``error`` taking one string (an rclpy logger).
+    is_running : callable returning bool
+        False once the process is shutting down (a failing tick then ends quietly).
+    on_backend_dead : callable taking bool
+        Called (lock held) when the backend fails, with whether commands were accepted; the node
+        deactivates itself from there.
+    """
+
+    def __init__(self, logger, is_running: Callable[[], bool], on_backend_dead: Callable[[bool], None]):
+        self.lock = threading.RLock()
+        self._tick_done = threading.Condition(self.lock)
+        self._logger = logger
+        self._is_running = is_running
+        self._on_backend_dead = on_backend_dead
+        self.backend: Backend | None = None
+        self.interlocks: Interlocks | None = None
+        self.state: MachineState | None = None
+        self.now_s = 0.0
+        self.active = False               # commands accepted (lifecycle *active*)
+        self.backend_dead = False
+        self.last_reaction = 'none'
+        self.motion_token = 0
+        self.abort_reason = ''
+        self._brake_since_s: float | None = None
+        self._thread: threading.Thread | None = None
+        self._stop = threading.Event()
+
+    # ---------------------------------------------------------------- backend
+    def attach(self, backend: Backend, interlocks: Interlocks) -> None:
+        """Take an open backend and its interlocks (at configure)."""
+        with self.lock:
+            self.backend, self.interlocks = backend, interlocks
+            self.last_reaction = 'none'
+            self.backend_dead = False
+
+    def detach(self) -> Backend | None:
+        """Stop the loop and give the backend back (to be closed by the caller); None if there was none."""
+        with self.lock:
+            backend, self.backend = self.backend, None
+            self.state = None
+        self.stop()
+        return backend
+
+    def require_active(self) -> MachineState:
+        """The latest state when commands are accepted; else CommandRefusedError."""
+        if not self.active or self.state is None:
+            raise CommandRefusedError('bridge is not active (configure and activate it first)')
+        return self.state
+
+    def require_backend(self) -> Backend:
+        """The open backend; else CommandRefusedError."""
+        if self.backend is None:
+            raise CommandRefusedError('bridge is not configured')
+        return self.backend
+
+    # ---------------------------------------------------------------- loop
+    def start(self, period_s: float, publish: PublishFn) -> None:
+        """Tick every ``period_s`` wall seconds in a thread of its own, publishing through ``publish``."""
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, args=(period_s, publish), name='bridge-control',
+                                        daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        """End the loop thread (waits up to 2 s unless called from it)."""
+        self._stop.set()
+        thread, self._thread = self._thread, None
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(timeout=2.0)
+
+    def wait_for_tick(self, timeout_s: float) -> MachineState | None:
+        """Block until the next control tick has read the machine (or timeout); the state read."""
+        with self._tick_done:
+            self._tick_done.wait(timeout_s)
+            return self.state
+
+    def _run(self, period_s: float, publish: PublishFn) -> None:
+        """Tick every ``period_s`` wall seconds until stopped; never bursts to catch up."""
+        next_tick = time.monotonic()
+        while not self._stop.is_set():
+            try:
+                if not self.tick(publish):
+                    return
+            except Exception as exc:  # a bug or a dead context must still end safe
+                if self._is_running():
+                    self._logger.error(f'control tick failed: {exc!r}')
+                    with self.lock:
+                        self._backend_failed(exc)
+                return
+            next_tick += period_s
+            delay = next_tick - time.monotonic()
+            if delay < -period_s:
+                next_tick, delay = time.monotonic(), 0.0
+            self._stop.wait(max(0.0, delay))
+
+    def tick(self, publish: PublishFn) -> bool:
+        """Read the machine, supervise, react to faults, publish what is due; False once the backend died."""
+        with self.lock:
+            backend, interlocks = self.backend, self.interlocks
+            if backend is None:
+                return False
+            try:
+                now = backend.now_s()   # before the reads: a sample is never judged older than it is
+                state = backend.read_state()
+                samples = backend.drain_force_samples()
+            except BackendError as exc:
+                self._backend_failed(exc)
+                return False
+            self.state, self.now_s = state, now
+            for fault in interlocks.update(state, samples, now):
+                self._react_to_fault(fault)
+            self._finish_brake(state, now)
+            publish(state, samples, now)
+            self._tick_done.notify_all()
+        return True
+
+    def _backend_failed(self, exc: Exception) -> None:
+        reaction = self.make_safe(f'backend failed: {exc}')
+        self.last_reaction = f'backend failed: {exc}: {reaction}'
+        self._logger.error(f'backend failed: {exc}; {reaction}; control loop stopped, deactivating '
+                           '(cleanup and configure again to recover)')
+        self.backend_dead = True
+        was_active, self.active = self.active, False
+        self._on_backend_dead(was_active)
+
+    def _react_to_fault(self, fault: Fault) -> None:
+        reaction = self.make_safe(f'fault {fault}')
+        self.last_reaction = f'{fault}: {reaction}'
+        self._logger.error(f'FAULT {fault}: {fault.message} -> {reaction}')
+
+    # ---------------------------------------------------------------- safe reaction
+    def take_motion(self, reason: str) -> int:
+        """End the running motion (it reports ``reason``); the token of the next one (lock held)."""
+        self.abort_reason = reason
+        self.motion_token += 1
+        return self.motion_token
+
+    def make_safe(self, reason: str) -> str:
+        """Drill off, end the running goal, brake, then retract Z (lock held); say what was done."""
+        self.take_motion(reason)
+        backend = self.backend
+        if backend is None:
+            return 'no backend'
+        try:
+            backend.set_drill(False)
+            backend.stop_motion()
+        except BackendError as exc:
+            self._logger.error(f'{reason}: commands not delivered ({exc}); the devices\' watchdogs '
+                               'turn the drill off and retract Z')
+            reaction = 'drill off and Z retraction left to the device watchdogs (no communication)'
+        else:
+            self._brake_since_s = self.now_s
+            reaction = 'drill off, Z retracted (vacuum kept on)'
+        self.abort_reason = f'{reason}: {reaction}'
+        return reaction
+
+    def _finish_brake(self, state: MachineState, now: float) -> None:
+        """Once the servos have braked (or after a timeout), retract Z and hold the rest."""
+        if self._brake_since_s is None:
+            return
+        braked = all(abs(v) < BRAKED_VELOCITY for v in state.joints.velocity[1:])
+        if not braked and now - self._brake_since_s < BRAKE_TIMEOUT_S:
+            return
+        self._brake_since_s = None
+        try:
+            self.backend.command_joints(self.interlocks.safe_reaction(state))
+        except (BackendError, ValueError) as exc:
+            self._logger.error(f'Z retraction not delivered: {exc}')
+
+    def retract_for_exit(self, reason: str, timeout_s: float) -> str:
+        """With the loop stopped: make safe and drive the brake and Z retraction here, up to ``timeout_s`` wall s."""
+        self.stop()
+        with self.lock:
+            self.active = False
+            reaction = self.make_safe(reason)
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            with self.lock:
+                try:
+                    state, now = self.backend.read_state(), self.backend.now_s()
+                except BackendError:
+                    break
+                self._finish_brake(state, now)
+                if self._brake_since_s is None and state.joints.position[0] >= \
+                        self.interlocks.config.limits.d1_max_m - 1e-4:
+                    break
+            time.sleep(0.01)
+        return reaction

@@ -1,0 +1,62 @@
+"""The bridge's ``/diagnostics``: one status per subsystem, per backend device and for the node."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from .backend import MachineState
+from .control import ControlLoop
+from .stamps import to_header
+
+__all__ = ['diagnostic_array', 'rate_and_jitter']
+
+
+def rate_and_jitter(stamps) -> tuple[float, float]:
+    """Mean rate (Hz) and interval standard deviation (s) of a series of stamps; zeros below 3."""
+    if len(stamps) < 3:
+        return 0.0, 0.0
+    intervals = np.diff(np.asarray(stamps))
+    return float(1.0 / np.mean(intervals)), float(np.std(intervals))
+
+
+def diagnostic_array(control: ControlLoop, backend_name: str, state: MachineState, now: float,
+                     publish_stamps: Mapping[str, object]) -> DiagnosticArray:
+    """Statuses ``bridge: <subsystem>``, ``bridge: backend <device>`` and ``bridge: node`` (lock held).
+
+    Levels: ERROR with a fault, STALE when stale, else OK.
+    """
+    interlocks = control.interlocks
+    statuses = []
+    for subsystem, health in interlocks.health(state, now).items():
+        if health.faults:
+            level, message = DiagnosticStatus.ERROR, '; '.join(f.message for f in health.faults)
+        elif health.stale:
+            level, message = DiagnosticStatus.STALE, f'stale: no fresh sample for {health.age_s:.3f} s'
+        else:
+            level, message = DiagnosticStatus.OK, 'ok'
+        statuses.append(DiagnosticStatus(
+            level=level, name=f'bridge: {subsystem.value}', message=message, hardware_id='acme',
+            values=[KeyValue(key='age_s', value=f'{health.age_s:.4f}'),
+                    KeyValue(key='sample_rate_hz', value=f'{health.sample_rate_hz:.2f}'),
+                    KeyValue(key='stale', value=str(health.stale).lower()),
+                    KeyValue(key='faults', value=', '.join(str(f) for f in health.faults))]))
+    faults = interlocks.active_faults
+    values = [KeyValue(key='lifecycle', value='active' if control.active else 'inactive'),
+              KeyValue(key='backend', value=backend_name),
+              KeyValue(key='faults', value=', '.join(str(f) for f in faults)),
+              KeyValue(key='last_fault_reaction', value=control.last_reaction)]
+    for topic, stamps in publish_stamps.items():
+        rate, jitter = rate_and_jitter(stamps)
+        values += [KeyValue(key=f'{topic}_rate_hz', value=f'{rate:.2f}'),
+                   KeyValue(key=f'{topic}_jitter_s', value=f'{jitter:.5f}')]
+    for device, details in control.backend.diagnostics().items():
+        statuses.append(DiagnosticStatus(
+            level=DiagnosticStatus.OK, name=f'bridge: backend {device}', message=backend_name,
+            hardware_id='acme', values=[KeyValue(key=k, value=str(v)) for k, v in details.items()]))
+    statuses.append(DiagnosticStatus(
+        level=DiagnosticStatus.ERROR if faults else DiagnosticStatus.OK, name='bridge: node',
+        message=('faults: ' + ', '.join(str(f) for f in faults) + f' ({control.last_reaction})')
+        if faults else 'ok', hardware_id='acme', values=values))
+    return DiagnosticArray(header=to_header(now), status=statuses)

@@ -1,0 +1,143 @@
+"""The bridge's state topics and their schedule: what each control tick publishes.
+
+Created at *configure* and destroyed at *cleanup* (:class:`StatePublishers`): ``joint_states``
+and ``tcp_pose`` at ``joint_state_rate_hz`` of backend time (missed slots caught up, never a
+sample twice), one ``clamp_force`` per load-cell sample (plus ``stale`` ones at the status rate
+while none arrives), ``vacuum`` and ``tool_state`` at ``status_rate_hz``, ``/diagnostics`` every
+``diagnostics_period_s`` and, sim backend only, ``/clock`` at ``clock_rate_hz`` of wall time.
+"""
+from __future__ import annotations
+
+import math
+import time
+from collections import deque
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
+
+import acme_kinematics as ak
+from acme_msgs_py.conversions import joint_vector_to_state, matrix_to_pose
+from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
+
+from .backend import MachineState, Subsystem
+from .control import ControlLoop
+from .diagnostics import diagnostic_array
+from .settings import BridgeSettings
+from .stamps import to_header, to_stamp
+
+__all__ = ['StatePublishers']
+
+
+class StatePublishers:
+    """The bridge's publishers of one configured backend; :meth:`publish` is the tick's output.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+    control : ControlLoop
+        Holds the open backend and the interlocks.
+    settings : BridgeSettings
+    """
+
+    def __init__(self, node, control: ControlLoop, settings: BridgeSettings):
+        self._node, self._control, self._settings = node, control, settings
+        backend = control.backend
+        self._js_pub = node.create_publisher(JointState, 'joint_states', 10)
+        self._tcp_pub = node.create_publisher(PoseStamped, 'tcp_pose', 10)
+        self._force_pub = node.create_publisher(ClampForce, 'clamp_force', 50)
+        self._vacuum_pub = node.create_publisher(VacuumState, 'vacuum', 10)
+        self._tool_pub = node.create_publisher(ToolState, 'tool_state', 10)
+        self._diag_pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._publishers = [self._js_pub, self._tcp_pub, self._force_pub, self._vacuum_pub,
+                            self._tool_pub, self._diag_pub]
+        self._clock_pub = None
+        self.time_factor = 1.0
+        if backend.simulated_clock:
+            self._clock_pub = node.create_publisher(ClockMsg, '/clock', 10)
+            self._publishers.append(self._clock_pub)
+            self.time_factor = backend.config.real_time_factor
+        self.publish_stamps = {'joint_states': deque(maxlen=200), 'clamp_force': deque(maxlen=200)}
+        start = backend.now_s()
+        self._next_js_s = self._next_status_s = start
+        self._next_clock_wall_s = time.monotonic()
+        self._tcp_cache = ((), None)
+        self._last_js_stamp_s = -math.inf
+        self._next_diag_s = start + settings.diagnostics_period_s
+
+    @property
+    def loop_period_s(self) -> float:
+        """Wall period of the control loop: twice per joint-state period, within the loop-rate cap."""
+        s = self._settings
+        return max(1.0 / s.max_loop_rate_hz, min(0.01, 0.5 / (s.joint_state_rate_hz * self.time_factor)))
+
+    def destroy(self) -> None:
+        """Remove the publishers from the node."""
+        for publisher in self._publishers:
+            self._node.destroy_publisher(publisher)
+        self._publishers = []
+
+    def publish(self, state: MachineState, samples, now: float) -> None:
+        """Publish what is due at backend time ``now`` (the control tick calls it, lock held)."""
+        s, il = self._settings, self._control.interlocks
+        if self._clock_pub is not None:
+            wall = time.monotonic()
+            if wall >= self._next_clock_wall_s:
+                period = 1.0 / s.clock_rate_hz
+                self._next_clock_wall_s = max(self._next_clock_wall_s + period, wall - period)
+                self._clock_pub.publish(ClockMsg(clock=to_stamp(now)))
+        if now >= self._next_js_s and state.joints.stamp_s > self._last_js_stamp_s:
+            # Slots missed by a late tick are caught up (rate kept), unless far behind; never a
+            # sample twice.
+            period = 1.0 / s.joint_state_rate_hz
+            self._next_js_s = self._next_js_s + period if self._next_js_s > now - 20 * period else now + period
+            self._last_js_stamp_s = state.joints.stamp_s
+            self._publish_joints(state)
+        for sample in samples:
+            self._force_pub.publish(ClampForce(
+                header=to_header(sample.stamp_s), force=sample.force_n,
+                threshold=il.config.clamp_force_threshold_n,
+                above_threshold=il.clamp_above_threshold(state) and sample.force_n >= il.config.clamp_force_threshold_n,
+                sample_rate=sample.sample_rate_hz, stale=False))
+            self.publish_stamps['clamp_force'].append(sample.stamp_s)
+        if now >= self._next_status_s:
+            self._next_status_s = max(self._next_status_s + 1.0 / s.status_rate_hz, now - 0.5 / s.status_rate_hz)
+            self._publish_status(state, now)
+        if now >= self._next_diag_s:
+            self._next_diag_s = max(self._next_diag_s + s.diagnostics_period_s, now)
+            self._diag_pub.publish(diagnostic_array(self._control, s.backend, state, now, self.publish_stamps))
+
+    def _publish_joints(self, state: MachineState) -> None:
+        joints = state.joints
+        stamp = to_stamp(joints.stamp_s)
+        self._js_pub.publish(joint_vector_to_state(joints.position, stamp, joints.velocity, joints.effort))
+        if joints.position != self._tcp_cache[0]:    # at rest the pose need not be computed again
+            self._tcp_cache = (joints.position, matrix_to_pose(ak.fpk(np.asarray(joints.position))))
+        pose = PoseStamped(pose=self._tcp_cache[1])
+        pose.header.stamp, pose.header.frame_id = stamp, 'acme_base'
+        self._tcp_pub.publish(pose)
+        self.publish_stamps['joint_states'].append(joints.stamp_s)
+
+    def _publish_status(self, state: MachineState, now: float) -> None:
+        il = self._control.interlocks
+        lc = state.load_cell
+        if il.is_stale(state, Subsystem.LOAD_CELL, now):
+            self._force_pub.publish(ClampForce(header=to_header(lc.stamp_s), force=lc.force_n,
+                                               threshold=il.config.clamp_force_threshold_n,
+                                               above_threshold=False, sample_rate=lc.sample_rate_hz, stale=True))
+        vac = state.vacuum
+        attached = il.cups_attached(state)
+        self._vacuum_pub.publish(VacuumState(
+            header=to_header(vac.stamp_s), cup_names=list(vac.cup_names), vacuum=list(vac.vacuum_pa),
+            attached=list(attached), attach_threshold=il.config.attach_threshold_pa,
+            valve_open=vac.valve_open, all_attached=all(attached),
+            stale=il.is_stale(state, Subsystem.VACUUM, now)))
+        tool = state.tool
+        self._tool_pub.publish(ToolState(
+            header=to_header(tool.stamp_s), drill_on=tool.drill_on, drill_feed=tool.feed_m,
+            feed_at_end=tool.feed_at_end, nose_pressed=il.nose_pressed(state),
+            z_synchronised=state.z_actuators.sync_error_m <= il.config.z_sync_tolerance_m,
+            z_sync_error=state.z_actuators.sync_error_m,
+            fault='; '.join(str(f) for f in il.active_faults)))
