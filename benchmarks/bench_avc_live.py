@@ -13,7 +13,10 @@ then reads its telemetry ring every 20 ms as the node does and judges every peri
 - lateness: period start - its deadline (how late the sleep + spin woke), p99 / max;
 - work: time of one period's step (sensors, controller, supervisor, simulated damper), p50 / p99 / max;
 - worst preemption: the longest gap between two clock reads while spinning to a deadline, the
-  loop being off its core (another task, an interrupt, the hypervisor descheduling the vCPU).
+  loop being off its core (another task, an interrupt, the hypervisor descheduling the vCPU);
+- periods longer than 5 and than ``live.stall_periods`` periods (what a watchdog at that limit
+  would call a stall), the watchdog's faults (the loop is then restarted, as ``avc/enable`` does),
+  the supervisor's trip if any, and the nose RMS over the uncontrolled RMS (the damper working).
 
 Prints the machine (cores, kernel, PREEMPT_RT, isolated cores, RT throttling, load average), one
 line per run, then ONE JSON line. Others share this machine: the load average printed with each
@@ -76,35 +79,47 @@ class DemoCell:
 
 
 def run(settings, run_s, background=None):
-    """One timed run of the loop process; returns its figures (dict)."""
+    """One timed run of the loop process; returns its figures (dict).
+
+    A fault latched by the watchdog (the node would disable the amplifier) is counted, and the loop
+    restarted as ``avc/enable`` would, so the run still spans ``run_s``; periods are judged within
+    each process's life.
+    """
     loop = LiveLoop(settings)
+    segments, faults = [[]], []
     try:
         report = loop.wait_running()
         loop.set_engaged(True)
         time.sleep(2.0)
         loop.take()
-        chunks = []
         end = time.monotonic() + run_s
         load = os.getloadavg()[0]
         while time.monotonic() < end:
             time.sleep(0.02)
-            chunks.append(loop.take())
+            segments[-1].append(loop.take())
+            if loop.fault:
+                faults.append(loop.fault)
+                loop.restart()
+                loop.wait_running()
+                segments.append([])
             if background is not None:
                 background.keep_running()
-        snap = loop.snapshot()
-        fault = loop.fault
+        supervisor = loop.snapshot().supervisor
     finally:
         loop.close()
-    records = np.concatenate(chunks)
+    parts = [np.concatenate(chunks) for chunks in segments if chunks]
+    records = np.concatenate(parts)
     if len(records) < 2:
-        raise RuntimeError(f'the loop process gave {len(records)} periods; fault: {fault or "none"}')
+        raise RuntimeError(f'the loop process gave {len(records)} periods; faults: {faults or "none"}')
     period_s = settings.dt_s
-    starts = records['start_ns']
-    periods = np.diff(starts) * 1e-9
+    periods = np.concatenate([np.diff(part['start_ns']) * 1e-9 for part in parts])
+    span_s = sum((part['start_ns'][-1] - part['start_ns'][0]) * 1e-9 for part in parts if len(part) > 1)
     jitter = np.abs(periods - period_s)
     late, work, gap = records['late_ns'] * 1e-9, records['work_ns'] * 1e-9, records['gap_ns'] * 1e-9
     overruns = int(np.count_nonzero(records['flags'] & OVERRAN))
-    return {'rate_hz': round(len(periods) / ((starts[-1] - starts[0]) * 1e-9), 1), 'periods': len(records),
+    accel, uncontrolled = records['accel'], records['accel_uncontrolled']
+    stall_periods = settings.values['live.stall_periods']
+    return {'rate_hz': round(len(periods) / span_s, 1), 'periods': len(records),
             'overruns': overruns, 'overrun_fraction': overruns / len(records),
             'jitter_p50_us': round(1e6 * np.percentile(jitter, 50), 2), 'jitter_p99_us': round(1e6 * np.percentile(jitter, 99), 2),
             'jitter_max_us': round(1e6 * jitter.max(), 1), 'late_p99_us': round(1e6 * np.percentile(late, 99), 2),
@@ -112,8 +127,10 @@ def run(settings, run_s, background=None):
             'work_p99_us': round(1e6 * np.percentile(work, 99), 2), 'work_max_us': round(1e6 * work.max(), 1),
             'worst_preemption_us': round(1e6 * gap.max(), 1),
             'preemptions_over_20us': int(np.count_nonzero(gap > 20e-6)),
-            'lost_records': loop.lost, 'supervisor': snap.supervisor, 'fault': fault,
-            'damping': round(snap.accel_rms_m_s2 / snap.accel_rms_uncontrolled_m_s2, 3),
+            'gaps_over_5_periods': int(np.count_nonzero(periods > 5 * period_s)),
+            f'gaps_over_{stall_periods}_periods': int(np.count_nonzero(periods > stall_periods * period_s)),
+            'watchdog_faults': faults, 'lost_records': loop.lost, 'supervisor': supervisor,
+            'accel_rms_ratio': round(float(np.sqrt(np.mean(accel ** 2) / np.mean(uncontrolled ** 2))), 3),
             'load_average_1min': round(load, 2), 'realtime': report}
 
 
@@ -135,8 +152,9 @@ def main():
     with tempfile.TemporaryDirectory(prefix='bench-avc-live-') as directory:
         for condition, loaded in conditions:
             for rate in args.rates:
-                settings = load_settings(ROOT / 'config' / 'avc.yaml',
-                                         {'mode': 'live', 'rate_hz': rate, 'sim_load_case': 'sine'})
+                # A start takes minutes on a machine this loaded: the run judges periods, not start-up.
+                settings = load_settings(ROOT / 'config' / 'avc.yaml', {'mode': 'live', 'rate_hz': rate,
+                                                                         'sim_load_case': 'sine', 'live.start_timeout_s': 300.0})
                 if loaded:
                     with DemoCell(directory) as cell:
                         time.sleep(5.0)  # the graph up and drilling
@@ -145,6 +163,7 @@ def main():
                 else:
                     result = run(settings, args.run_s)
                 key = f'{int(rate / 1000)}khz_{condition}'
+                stall = settings.values['live.stall_periods']
                 figures[key] = result
                 print(f'{rate / 1000:.0f} kHz {condition:<9} ({args.run_s:.0f} s, load avg {result["load_average_1min"]:.1f}): '
                       f'achieved {result["rate_hz"]:.1f} Hz, overruns {result["overruns"]} of {result["periods"]} '
@@ -153,10 +172,13 @@ def main():
                       f'{result["late_p99_us"]:.1f} / max {result["late_max_us"]:.0f} us, step p50 '
                       f'{result["work_p50_us"]:.1f} / p99 {result["work_p99_us"]:.1f} / max {result["work_max_us"]:.0f} us, '
                       f'worst preemption {result["worst_preemption_us"]:.0f} us '
-                      f'({result["preemptions_over_20us"]} over 20 us), damping x{result["damping"]}, '
-                      f'{result["lost_records"]} records lost'
-                      + (f', FAULT {result["fault"]}' if result['fault'] else ''))
-        print(f'loop process: {figures[key]["realtime"]}; spin {base.values["live.spin_s"] * 1e6:.0f} us before each deadline')
+                      f'({result["preemptions_over_20us"]} over 20 us), nose RMS x{result["accel_rms_ratio"]} of uncontrolled, '
+                      f'{result["lost_records"]} records lost; periods longer than 5 / {stall} periods: '
+                      f'{result["gaps_over_5_periods"]} / {result[f"gaps_over_{stall}_periods"]}, watchdog faults '
+                      f'{len(result["watchdog_faults"])}' + (f' (first: {result["watchdog_faults"][0]})' if result['watchdog_faults'] else '')
+                      + (f', supervisor: {result["supervisor"]}' if result['supervisor'] else ''))
+        print(f'loop process: {figures[key]["realtime"]}; spins the last {base.values["live.spin_fraction"]:.0%} '
+              'of each period')
     print(json.dumps(figures))
 
 

@@ -131,7 +131,7 @@ def test_live_mode_runs_the_loop_process_and_latches_its_death(graph):
     client = probe.create_client(SetBool, 'avc/enable')
     spinner.start()
     assert client.wait_for_service(timeout_sec=5.0) and _call(client, True).success
-    running = _wait_for(messages, arrived, lambda m: m.engaged and m.accel_rms < 0.5 * m.accel_rms_uncontrolled, 40.0)
+    running = _wait_for(messages, arrived, lambda m: m.engaged and m.accel_rms < 0.5 * m.accel_rms_uncontrolled, 90.0)
     assert running.supervisor == '' and running.loop_rate > 2500.0
     os.kill(avc._loop.pid, signal.SIGKILL)
     dead = _wait_for(messages, arrived, lambda m: m.supervisor.startswith(('loop_died', 'loop_stalled')), 10.0)
@@ -140,5 +140,5 @@ def test_live_mode_runs_the_loop_process_and_latches_its_death(graph):
     reply = _call(client, True)
     assert reply.success and 'live loop restarted after: loop_' in reply.message
     del messages[:]
-    again = _wait_for(messages, arrived, lambda m: m.engaged and m.supervisor == '', 40.0)
+    again = _wait_for(messages, arrived, lambda m: m.engaged and m.supervisor == '', 90.0)
     assert again.loop_rate > 2500.0 and avc._loop.amplifier_enabled

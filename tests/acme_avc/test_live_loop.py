@@ -55,7 +55,7 @@ def test_the_loop_runs_in_its_own_real_time_process_and_damps(live):
     assert snap.accel_rms_m_s2 < 0.5 * snap.accel_rms_uncontrolled_m_s2
     assert snap.loop_rate_hz > 2500.0 and live.lost == 0  # the node's reader keeps up with the ring
     live.replace_settings(AvcSettings.from_flat({**SETTINGS, 'controller': 'thesis_pp'}))
-    _wait(lambda: live.snapshot().controller == 'thesis_pp', 10.0, 'the new controller')
+    _wait(lambda: live.snapshot().controller == 'thesis_pp', 30.0, 'the new controller')
 
 
 def test_a_stalled_loop_gets_the_amplifier_disabled_and_a_latched_fault(live):

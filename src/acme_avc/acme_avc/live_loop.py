@@ -2,7 +2,7 @@
 
 In ``mode: live`` the loop must not share an interpreter lock with the rclpy executor (a Python
 thread next to it reached 3.6 of 5 kHz with millisecond stalls). :class:`LiveLoop` (node side)
-starts ``python -m acme_avc.live_loop`` and talks to it only through one shared-memory block
+starts ``python -m acme_avc.loop_process`` and talks to it only through one shared-memory block
 (:class:`LoopChannel`): a lock-free telemetry ring (one record per period, loop -> node), a
 lock-free command ring (engage, new settings, node -> loop), a heartbeat (periods done) and the
 amplifier enable. The loop process (:func:`run_loop_process`) makes itself real time
@@ -17,7 +17,6 @@ the supervisor reason); it restarts only on request (:meth:`LiveLoop.restart`, t
 stand-in the simulated damper (:class:`GatedDamper`) drives no force while it is clear, on the
 machine it is the amplifier's enable input, which the node drives independently of the loop.
 """
-import argparse
 import json
 import math
 import mmap
@@ -40,7 +39,7 @@ from .settings import AvcSettings, build_controllers, build_plant
 from .shm_ring import Ring, ring_bytes
 
 __all__ = ['LiveLoop', 'LoopChannel', 'GatedDamper', 'TELEMETRY', 'OVERRAN', 'SATURATED', 'AT_STOP',
-           'run_loop_process', 'main']
+           'run_loop_process']
 
 #: One record per period, loop -> node. Times in ns (CLOCK_MONOTONIC), the rest SI.
 TELEMETRY = np.dtype([('start_ns', '<i8'), ('late_ns', '<i8'), ('work_ns', '<i8'), ('gap_ns', '<i8'),
@@ -177,8 +176,24 @@ def _build_loop(settings):
     return plant, build_sim_loop(settings, plant, controller, source_type=GatedDamper)
 
 
-def run_loop_process(channel, settings):
-    """Body of the loop process: build, go real time, run until stopped; returns the exit status."""
+def run_loop_process(channel_name, capacity, settings):
+    """Body of the loop process (:mod:`acme_avc.loop_process`): build, go real time, run until stopped.
+
+    Returns the exit status: 0 stopped (by the node or SIGTERM), 3 the loop failed (its reason
+    written to the channel first). Raises ValueError if ``channel_name`` is not a loop channel.
+    """
+    channel = LoopChannel.attach(channel_name, capacity)
+    channel.words[_W_PID] = os.getpid()
+    try:
+        return _run(channel, settings)
+    except Exception as error:  # reported through the channel, then the process ends: the node sees it die
+        traceback.print_exc()
+        channel.set_text('reason', f'loop_failed: {type(error).__name__}: {error}')
+        channel.words[_W_STATE] = FAILED
+        return 3
+
+
+def _run(channel, settings):
     values = settings.values
     plant, loop = _build_loop(settings)
     loop.source.enable = channel.words[_W_AMPLIFIER:_W_AMPLIFIER + 1]
@@ -223,38 +238,12 @@ def run_loop_process(channel, settings):
 
     words[_W_STATE] = RUNNING
     try:
-        loop.run_live(stop, spin_s=values['live.spin_s'], on_period=on_period)
+        loop.run_live(stop, spin_s=values['live.spin_fraction'] * settings.dt_s, on_period=on_period)
     finally:
         source.apply(0.0)
         requests.put(None)
     words[_W_STATE] = STOPPED
     return 0
-
-
-def main(argv=None):
-    """``python -m acme_avc.live_loop --channel NAME --capacity N --settings JSON`` (started by LiveLoop)."""
-    parser = argparse.ArgumentParser(
-        prog='python -m acme_avc.live_loop',
-        description='The avc node\'s real-time loop process (started by the node in mode: live, not by hand).',
-        epilog='Exit status: 0 stopped on request, 2 bad arguments or settings, 3 the loop failed.')
-    parser.add_argument('--channel', required=True, help='name of the shared-memory block made by the node')
-    parser.add_argument('--capacity', type=int, required=True, help='telemetry ring capacity, periods')
-    parser.add_argument('--settings', required=True, help='flat settings as JSON (dotted names)')
-    args = parser.parse_args(argv)
-    try:
-        settings = AvcSettings.from_flat(json.loads(args.settings))
-        channel = LoopChannel.attach(args.channel, args.capacity)
-    except (ValueError, FileNotFoundError) as error:
-        print(f'avc loop: {error}', file=sys.stderr)
-        return 2
-    channel.words[_W_PID] = os.getpid()
-    try:
-        return run_loop_process(channel, settings)
-    except Exception as error:  # reported through the channel, then the process ends: the node sees it die
-        traceback.print_exc()
-        channel.set_text('reason', f'loop_failed: {type(error).__name__}: {error}')
-        channel.words[_W_STATE] = FAILED
-        return 3
 
 
 # -- the node's side -------------------------------------------------------------------------------
@@ -298,7 +287,7 @@ class LiveLoop:
         self.channel.words[_W_AMPLIFIER] = 1
         settings_json = json.dumps(self._settings.values)
         self._process = subprocess.Popen(
-            [sys.executable, '-m', 'acme_avc.live_loop', '--channel', self.channel.name,
+            [sys.executable, '-m', 'acme_avc.loop_process', '--channel', self.channel.name,
              '--capacity', str(self._capacity), '--settings', settings_json])
         self._closing = threading.Event()
         self._last_start_ns = None
@@ -465,6 +454,3 @@ class LiveLoop:
             loop_rate_hz=float(rate), loop_jitter_p99_s=jitter, overruns=self.overruns, supervisor=reason,
             steps=int(channel.words[_W_HEARTBEAT]) if channel is not None else self.periods)
 
-
-if __name__ == '__main__':
-    sys.exit(main())

@@ -38,8 +38,8 @@ DEFAULTS = {
     'engage_on_drill': True,
     'live.cpu': -1,
     'live.priority': 80,
-    'live.spin_s': 1.0e-4,
-    'live.stall_periods': 20,
+    'live.spin_fraction': 0.6,
+    'live.stall_periods': 50,
     'live.start_timeout_s': 60.0,
     'limits.peak_force_n': 66.8,
     'limits.continuous_force_n': 22.3,
@@ -134,7 +134,7 @@ class AvcSettings:
         if v['live.cpu'] != -1 and v['live.cpu'] not in cores:
             raise ValueError(f'live.cpu: -1 (automatic) or one of this machine\'s cores {cores} expected, '
                              f'got {v["live.cpu"]!r}')
-        for name, low, high in (('live.priority', 0, 99), ('live.spin_s', 0.0, 0.01), ('live.stall_periods', 2, 10000),
+        for name, low, high in (('live.priority', 0, 99), ('live.spin_fraction', 0.0, 0.8), ('live.stall_periods', 2, 10000),
                                 ('live.start_timeout_s', 1.0, 600.0)):
             if not low <= v[name] <= high:
                 raise ValueError(f'{name}: value in [{low}, {high}] expected, got {v[name]!r}')
