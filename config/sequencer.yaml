@@ -8,6 +8,8 @@
     clamp_timeout_s: 5.0               # press start -> threshold, else the hole FAILS (job continues)
     press_overtravel_m: 0.003          # press at most 3 mm past the panel contact ("no panel" beyond)
     clearance_m: 0.003                 # retract height above the panel between holes (not full home)
+    retract: clearance                 # default retract between holes: clearance | safe | home (a job may choose)
+    safe_clearance_m: 0.025            # 'safe': above the panel, clear of stringers and fixtures
     drill_time_s: 5.0                  # thesis: at least 5 s to avoid jamming or bit deflection
     drill_end: time                    # time | feed_sensor (off at the feed-stroke end, >= drill_time_s)
     drill_timeout_s: 15.0              # feed_sensor mode: fail the hole when the sensor never fires
@@ -19,6 +21,10 @@
     service_timeout_wall_s: 5.0
     feedback_period_wall_s: 0.1
     min_timeout_wall_s: 1.0            # a ROS-time timeout also needs this much wall time (fast sims)
+    min_hole_spacing_m: 0.003          # holes closer than this are refused (a duplicate or a typo)
+    max_holes: 5000                    # larger jobs need --allow-large (goal allow_large)
+    max_estimated_s: 28800.0           # 8 h of estimated drilling, else --allow-large
+    drill_time_margin_s: 5.0           # drill time (and drill_timeout_s) at least this below the bridge's drill_max_on_s
     optimise_order: true               # least CoreXY travel time; false = file order
     journal_dir: ''                    # '' = $ACME_JOURNAL_DIR, else ~/.local/state/acme/journal
     speeds:                            # planning/estimate only; the bridge enforces the real limits

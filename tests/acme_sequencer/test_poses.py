@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from acme_sequencer.poses import PosesFileError, load_poses, parse_poses, write_poses_text
+from acme_sequencer.poses import HolePose, PosesFileError, format_number, load_poses, parse_poses, write_poses_text
 
 SAMPLES = Path(__file__).resolve().parents[2] / 'samples'
 
@@ -67,7 +67,7 @@ def test_shipped_bad_files_are_refused_naming_file_line_and_field(name, match):
 
 @pytest.mark.parametrize('content, match', [
     (b'', r'no poses'),
-    (b'\xff\xfe3\x00', r'binary file'),
+    (b'\xff\xfe3\x00', r'p\.txt: UTF-16 encoded text .*expected UTF-8'),
     (b'A 300 250 -11.75 0 0\n\xe9t\xe9 300 250 -11 0 0\n', r'p\.txt:2: binary or non-UTF-8'),
     (b'A 300 250 -11.75 0 0\n300 250 -11.75 0 0\n',
      r'p\.txt:2: expected 6 fields like line 1 \(with a hole id\), got 5'),
@@ -105,3 +105,40 @@ def test_bad_csv_is_refused(content, match):
 def test_missing_file_names_it(tmp_path):
     with pytest.raises(PosesFileError, match=r'nowhere\.txt: cannot read the poses file'):
         load_poses(tmp_path / 'nowhere.txt')
+
+
+def test_cad_exports_with_a_byte_order_mark_and_crlf_are_accepted():
+    text = '\ufeffid,x_mm,y_mm,z_mm,a_deg,b_deg\r\nH1,300,250,-27.75,0,0\r\nH2,310,250,-27.75,0,0\r\n'
+    holes = parse_poses(text.encode('utf-8'), 'p.csv')
+    assert [h.hole_id for h in holes] == ['H1', 'H2'] and holes[1].position_m[0] == pytest.approx(0.31)
+    holes = parse_poses(b'\xef\xbb\xbfH1 300 250 -27.75 0 0\r\nH2 310 250 -27.75 0 0\r\n', 'p.txt')
+    assert holes[1].source == 'p.txt:2'
+
+
+@pytest.mark.parametrize('content, match', [
+    ('H1 2_50.0 250 -27.75 0 0\n', r"p\.txt:1: field X: '2_50\.0' has a \"_\" digit separator"),
+    ('H1 \uff13\uff10\uff10 250 -27.75 0 0\n', r"p\.txt:1: field X: non-ASCII character\(s\) '\uff13' \(U\+FF13\)"),
+    ('H1 \u0663\u0660\u0660 250 -27.75 0 0\n', r'field X: non-ASCII character'),
+    ('H1 300,5 250,25 -27,75 0 0\n', r"p\.txt:1: field X: decimal comma in '300,5', expected a decimal point \(300\.5\)"),
+    ('H1 300 250,25 -27.75 0 0\n', r'field Y: decimal comma'),
+    ('id;x_mm;y_mm;z_mm;a_deg;b_deg\nH1;300,5;250;-27,75;0;0\n', r'p\.txt:1: semicolon-delimited CSV'),
+    ('H1;300,5;250;-27,75;0;0\n', r'semicolon-delimited CSV'),
+    ('H 1 300 250 -27.75 0 0\n', r"got 7: .*is 'H 1' one hole id with spaces\? ids have no spaces: write 'H_1'"),
+    ('id,x_mm,y_mm,z_mm,a_deg,b_deg\nH 1,300,250,-27.75,0,0\n', r"p\.txt:2: field id: .*got 'H 1' \(no spaces: write 'H_1'\)"),
+])
+def test_numerals_and_layouts_a_person_would_not_write_are_refused_saying_why(content, match):
+    with pytest.raises(PosesFileError, match=match):
+        parse_poses(content.encode('utf-8'), 'p.txt')
+
+
+@pytest.mark.parametrize('encoding', ['utf-16', 'utf-16-le', 'utf-16-be'])
+def test_a_utf16_file_is_named_as_such(encoding):
+    with pytest.raises(PosesFileError, match=r'p\.txt: UTF-16 encoded text .*save or export the file as UTF-8'):
+        parse_poses('H1 300 250 -27.75 0 0\n'.encode(encoding), 'p.txt')
+
+
+def test_negative_zero_prints_as_zero(tmp_path):
+    hole = HolePose('H1', (0.3, 0.25, -1e-7), -1e-9, 0.0)
+    write_poses_text([hole], tmp_path / 'out.txt')
+    assert (tmp_path / 'out.txt').read_text().splitlines()[-1] == 'H1 300.000 250.000 0.000 0.000 0.000'
+    assert format_number(-0.004) == '0.00' and format_number(-0.006) == '-0.01'

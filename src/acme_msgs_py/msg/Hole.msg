@@ -1,3 +1,4 @@
 # One hole to drill: an identifier and the TCP pose in the ACME base frame {0}.
 string id                       # hole id from the poses file (line-based when the file gives none)
 geometry_msgs/Pose pose         # m; orientation from the two tilts (A roll, B pitch); z = nose on the panel
+string source                   # where the hole comes from, e.g. "panel.txt:12" (file:line), for messages

@@ -25,16 +25,12 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
-import acme_kinematics as ak
-
-from .job import UnreachableHolesError, plan_job
 from .journal import HoleJournal, JournalError, job_id_from_text
-from .poses import PosesFileError, load_poses
+from .poses import PosesFileError, format_number, load_poses
 from .report import HoleRow, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
 from .sequence import HOLE_PHASES_IN_ORDER, Outcome
-from .settings import SequencerSettings, load_settings
+from .settings import RETRACT_MODES, SequencerSettings, load_settings
+from .validation import JobRequest, JobValidationError, MachineLimits, validate_job
 
 __all__ = ['main', 'DrillClient', 'JobRun', 'default_job_id', 'dry_run']
 
@@ -151,14 +147,17 @@ class DrillClient:
         """Stop waiting for the running goal's result (e.g. the sequencer is known dead); ``drill`` returns lost."""
         self._abandon.set()
 
-    def drill(self, holes, job_id, placement_confirmed=False, skip_unreachable=False, clamp_force_threshold_n=0.0,
-              drill_time_s=0.0, timeout_s=None, lost_after_s=30.0):
+    def drill(self, holes, job_id, placement_confirmed=False, request=None, timeout_s=None, lost_after_s=30.0,
+              **request_values):
         """Send a job and wait for its result.
 
         Parameters
         ----------
         holes : sequence of HolePose
         job_id : str
+        request : JobRequest, optional
+            Clamp force, drill time, retract, skip_unreachable, allow_large; or give its fields as keywords
+            (``drill_time_s=1.0``).
         timeout_s : float, optional
             Wall-clock limit; the job is cancelled when it passes.
         lost_after_s : float
@@ -173,10 +172,13 @@ class DrillClient:
         from acme_msgs_py.conversions import matrix_to_pose
         from acme_msgs_py.msg import Hole
 
-        goal = DrillSequence.Goal(job_id=job_id, skip_unreachable=skip_unreachable,
+        request = request or JobRequest(**request_values)
+        goal = DrillSequence.Goal(job_id=job_id, skip_unreachable=request.skip_unreachable,
                                   placement_confirmed=placement_confirmed,
-                                  clamp_force_threshold=float(clamp_force_threshold_n), drill_time=float(drill_time_s))
-        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform())) for h in holes]
+                                  clamp_force_threshold=float(request.clamp_force_threshold_n),
+                                  drill_time=float(request.drill_time_s), retract=request.retract,
+                                  allow_large=request.allow_large)
+        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform()), source=h.source) for h in holes]
         run = JobRun(job_id)
         self._abandon.clear()
         with self._lock:
@@ -246,35 +248,37 @@ class DrillClient:
             self.on_feedback(feedback)
 
 
-def dry_run(holes, settings, job_id, skip_unreachable=False, limits=None, out=sys.stdout):
-    """Check and plan a job without ROS: prints the order and the estimate; returns an exit status."""
-    limits = limits or _configured_limits()
-    matrices = np.array([h.transform() for h in holes])
-    q, reaches = ak.reachability(matrices, limits)
-    poses = np.array([[*h.position_m, h.tilt_a_rad, h.tilt_b_rad] for h in holes])
+def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None):
+    """Validate and plan a job without ROS (the checks of a live run): prints the order and the estimate.
+
+    Returns an exit status.
+    """
+    out = out or sys.stdout
+    limits = limits or MachineLimits.from_config()
     journal = HoleJournal(settings.journal_dir, job_id)
     try:
-        plan = plan_job([h.hole_id for h in holes], poses, q, reaches, settings, ak.HOME_Q,
-                        journal.resume_decisions, skip_unreachable)
-    except UnreachableHolesError as error:
-        print(f'refused: {error}', file=out)
-        print('(use --skip-unreachable to drill the others)', file=out)
-        return EXIT_INPUT
-    except JournalError as error:
+        validated = validate_job(holes, request, settings, limits, journal.resume_decisions)
+    except (JobValidationError, JournalError) as error:
         print(f'refused: {error}', file=out)
         return EXIT_INPUT
+    plan, process = validated.plan, validated.process
     estimate = plan.estimate
     print(f'job {job_id}: {len(holes)} holes, {len(plan.order)} to drill '
           f'(journal {journal.path}{"" if journal.path.exists() else ", none yet"})', file=out)
+    print(f'clamp force threshold {process.clamp_force_threshold_n:g} N, drill time {process.drill_time_s:g} s, '
+          f'retract {process.retract} ({format_number(process.retract_clearance_m * 1e3, 1)} mm above the panel)',
+          file=out)
     for index in sorted(plan.preset):
         result = plan.preset[index]
         print(f'  {result.outcome.name:<11} {result.hole_id}: {result.reason}', file=out)
     print(f'\n{"step":>4}  {"hole":<12} {"X mm":>8} {"Y mm":>8} {"Z mm":>8} {"A deg":>6} {"B deg":>6} '
           f'{"est. s":>7}', file=out)
     for step, (index, seconds) in enumerate(zip(plan.order, estimate.per_hole_s), 1):
-        x, y, z, a, b = poses[index]
-        print(f'{step:>4}  {holes[index].hole_id:<12} {x * 1e3:8.2f} {y * 1e3:8.2f} {z * 1e3:8.2f} '
-              f'{math.degrees(a):6.2f} {math.degrees(b):6.2f} {seconds:7.2f}', file=out)
+        x, y, z, a, b = plan.holes[index].pose_m_rad
+        mm = [format_number(v * 1e3) for v in (x, y, z)]
+        deg = [format_number(math.degrees(v)) for v in (a, b)]
+        print(f'{step:>4}  {holes[index].hole_id:<12} {mm[0]:>8} {mm[1]:>8} {mm[2]:>8} {deg[0]:>6} {deg[1]:>6} '
+              f'{seconds:7.2f}', file=out)
     if plan.order:
         per_hole = estimate.per_hole_s.mean()
         phases = ', '.join(f'{phase.value} {seconds:.2f} s' for phase, seconds in estimate.mean_by_phase_s().items())
@@ -282,21 +286,6 @@ def dry_run(holes, settings, job_id, skip_unreachable=False, limits=None, out=sy
         print(f'estimated drilling time {estimate.total_s:.1f} s for {len(plan.order)} holes '
               f'(plus homing, placement and attachment)', file=out)
     return EXIT_OK
-
-
-def _configured_limits():
-    """Joint limits from config/kinematics.yaml when it can be found, else the defaults."""
-    try:
-        import yaml
-
-        from acme_msgs_py.config_files import find_config
-        document = yaml.safe_load(find_config('kinematics.yaml').read_text())
-        for key, section in document.items():
-            if key.endswith('kinematics'):
-                return ak.JointLimits.from_mapping(section['ros__parameters']['limits'])
-    except (FileNotFoundError, KeyError, TypeError, ImportError):
-        pass
-    return ak.JointLimits()
 
 
 def _parse_args(argv):
@@ -309,8 +298,15 @@ def _parse_args(argv):
     parser.add_argument('--yes', action='store_true', help='placement already confirmed (no operator prompt)')
     parser.add_argument('--dry-run', action='store_true', help='validate and plan only; no graph needed')
     parser.add_argument('--skip-unreachable', action='store_true', help='skip unreachable poses instead of refusing')
-    parser.add_argument('--clamp-force', type=float, default=0.0, metavar='N', help='clamp force threshold, N')
-    parser.add_argument('--drill-time', type=float, default=0.0, metavar='S', help='drill time, s')
+    parser.add_argument('--clamp-force', type=float, default=0.0, metavar='N',
+                        help='clamp force threshold, N (default: the configured 700 N)')
+    parser.add_argument('--drill-time', type=float, default=0.0, metavar='S',
+                        help='drill time, s (default: the configured 5 s)')
+    parser.add_argument('--retract', choices=RETRACT_MODES, default='',
+                        help='Z height between holes: clearance (3 mm above the panel, the default in '
+                             'config/sequencer.yaml), safe (25 mm: stringers, fixtures) or home')
+    parser.add_argument('--allow-large', action='store_true',
+                        help='accept a job above the configured hole count / estimated time caps')
     parser.add_argument('--settings', type=Path,
                         help='sequencer settings for --dry-run (default config/sequencer.yaml)')
     parser.add_argument('--report-dir', type=Path, default=Path('runs'), help='run report directory (default runs/)')
@@ -340,12 +336,13 @@ def main(argv=None):
     except (PosesFileError, ValueError) as error:
         print(f'acme-drill: {error}', file=sys.stderr)
         return EXIT_INPUT
+    request = JobRequest(args.clamp_force, args.drill_time, args.retract, args.skip_unreachable, args.allow_large)
     if args.dry_run:
-        return dry_run(holes, settings, job_id, args.skip_unreachable)
-    return _run_live(args, holes, job_id)
+        return dry_run(holes, settings, job_id, request)
+    return _run_live(args, holes, job_id, request)
 
 
-def _run_live(args, holes, job_id):
+def _run_live(args, holes, job_id, request):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -357,8 +354,7 @@ def _run_live(args, holes, job_id):
                   f'or check --namespace and ROS_DOMAIN_ID)', file=sys.stderr)
             return EXIT_NO_SEQUENCER
         run = run_with_progress(client, holes, job_id, prompt_operator=not args.yes, placement_confirmed=args.yes,
-                                skip_unreachable=args.skip_unreachable, clamp_force_threshold_n=args.clamp_force,
-                                drill_time_s=args.drill_time, timeout_s=args.timeout, progress=not args.no_progress)
+                                request=request, timeout_s=args.timeout, progress=not args.no_progress)
         if run is None:
             return EXIT_CANCELLED
         return finish_run(client, run, args.report_dir, release=args.release)

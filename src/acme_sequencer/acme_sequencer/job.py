@@ -1,8 +1,7 @@
-"""Turning a hole list into a job before anything moves (pure): reachability, resume, order, estimate.
+"""Turning a validated hole list into a job before anything moves (pure): resume, order, estimate.
 
-Used by the node for every goal (reachability from the kinematics node's batch IPK) and by the
-drill command's ``--dry-run`` (reachability from the kinematics core), so both report the same
-order and estimate.
+Called by :func:`acme_sequencer.validation.validate_job`, the one validation of the node, the drill
+command's ``--dry-run`` and other clients, so all report the same order and estimate.
 """
 import math
 from dataclasses import dataclass
@@ -10,20 +9,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .journal import Resume
+from .poses import format_number
 from .planning import estimate_cycle, order_holes
 from .sequence import HoleResult, JobHole, Outcome
 
-__all__ = ['JobPlan', 'UnreachableHolesError', 'plan_job', 'describe_pose']
-
-
-class UnreachableHolesError(ValueError):
-    """Holes of a goal outside the machine's limits; ``unreachable`` lists (index, hole_id, message)."""
-
-    def __init__(self, unreachable):
-        self.unreachable = unreachable
-        shown = '; '.join(message for _, _, message in unreachable[:5])
-        more = f' (and {len(unreachable) - 5} more)' if len(unreachable) > 5 else ''
-        super().__init__(f'{len(unreachable)} unreachable hole(s): {shown}{more}')
+__all__ = ['JobPlan', 'plan_job', 'describe_pose']
 
 
 @dataclass
@@ -46,63 +36,43 @@ class JobPlan:
 
 def describe_pose(hole_id, index, pose_m_rad):
     """Human text of a hole's pose in the poses file's units (mm, deg)."""
-    x, y, z, a, b = (float(v) + 0.0 for v in pose_m_rad)  # + 0.0: no "-0.00"
-    return (f'hole {hole_id!r} (index {index}) at X {x * 1e3:.2f} Y {y * 1e3:.2f} Z {z * 1e3:.2f} mm, '
-            f'A {math.degrees(a):.2f} B {math.degrees(b):.2f} deg')
+    x, y, z = (format_number(v * 1e3) for v in pose_m_rad[:3])
+    a, b = (format_number(math.degrees(v)) for v in pose_m_rad[3:])
+    return f'hole {hole_id!r} (index {index}) at X {x} Y {y} Z {z} mm, A {a} B {b} deg'
 
 
-def plan_job(hole_ids, poses_m_rad, q, reaches, settings, start_q, resume=None, skip_unreachable=False,
-             clamp_force_threshold_n=None, drill_time_s=None):
-    """Plan a job.
+def plan_job(hole_ids, poses_m_rad, q, settings, start_q, resume=None, skipped=None, cycle_params=None):
+    """Plan a job whose holes passed :func:`acme_sequencer.validation.validate_job` (which calls this).
 
     Parameters
     ----------
     hole_ids : sequence of str
+        Unique.
     poses_m_rad : (N, 5) array
         x, y, z (m, TCP in {0}, z where the nose meets the panel), a, b (rad).
     q : (N, 5) array
         Joint vectors of the poses (m, rad).
-    reaches : sequence of (reachable, violated, excess, message)
-        Per pose, e.g. ``acme_kinematics.Reach`` or ``Reachability`` messages.
     settings : SequencerSettings
     start_q : (5,) array
         Joints at the start of the drilling (home).
     resume : callable, optional
         ``resume([(hole_id, pose_m_rad), ...]) -> {hole_id: (Resume, HoleRecord or None)}``, e.g.
-        :meth:`HoleJournal.resume_decisions`; called once the poses passed the reachability check.
-    skip_unreachable : bool
-        Skip unreachable holes instead of refusing the job.
-
-    Raises
-    ------
-    UnreachableHolesError
-        An unreachable hole and ``skip_unreachable`` is False.
-    ValueError
-        Duplicate hole ids or mismatched lengths (and JournalError from ``resume``).
+        :meth:`HoleJournal.resume_decisions` (may raise JournalError).
+    skipped : dict index -> str, optional
+        Holes skipped by request (unreachable with skip_unreachable) and why.
+    cycle_params : CycleParams, optional
+        For the estimate (default: the settings' values).
     """
     poses_m_rad = np.asarray(poses_m_rad, dtype=float).reshape(-1, 5)
     q = np.asarray(q, dtype=float).reshape(-1, 5)
-    if not (len(hole_ids) == len(poses_m_rad) == len(q) == len(reaches)):
-        raise ValueError(f'expected as many ids, poses, joint vectors and verdicts, got {len(hole_ids)}, '
-                         f'{len(poses_m_rad)}, {len(q)}, {len(reaches)}')
-    seen = set()
-    for hole_id in hole_ids:
-        if hole_id in seen:
-            raise ValueError(f'hole ids: expected each once, got {hole_id!r} twice')
-        seen.add(hole_id)
+    if not (len(hole_ids) == len(poses_m_rad) == len(q)):
+        raise ValueError(f'expected as many ids, poses and joint vectors, got {len(hole_ids)}, '
+                         f'{len(poses_m_rad)}, {len(q)}')
     holes = [JobHole(i, hole_ids[i], tuple(float(v) for v in poses_m_rad[i]), tuple(float(v) for v in q[i]))
              for i in range(len(hole_ids))]
-    unreachable = []
-    for hole, reach in zip(holes, reaches):
-        reachable, violated, excess, message = _reach_fields(reach)
-        if not reachable:
-            unreachable.append((hole.index, hole.hole_id,
-                                f'{describe_pose(hole.hole_id, hole.index, hole.pose_m_rad)}: {message}'))
-    if unreachable and not skip_unreachable:
-        raise UnreachableHolesError(unreachable)
     decisions = resume([(hole.hole_id, hole.pose_m_rad) for hole in holes]) if resume else {}
-    preset = {index: HoleResult(index, hole_id, Outcome.SKIPPED, f'skipped by request: unreachable: {message}')
-              for index, hole_id, message in unreachable}
+    preset = {index: HoleResult(index, hole_ids[index], Outcome.SKIPPED, reason)
+              for index, reason in (skipped or {}).items()}
     for hole in holes:
         decision, record = decisions.get(hole.hole_id, (Resume.DRILL, None))
         if hole.index in preset or decision is Resume.DRILL:
@@ -121,10 +91,5 @@ def plan_job(hole_ids, poses_m_rad, q, reaches, settings, start_q, resume=None, 
     local = order_holes(q[to_drill], start_q, settings.speeds) if settings.optimise_order \
         else list(range(len(to_drill)))
     order = [to_drill[i] for i in local]
-    estimate = estimate_cycle(q, order, start_q, settings.speeds,
-                              settings.cycle_params(clamp_force_threshold_n, drill_time_s))
+    estimate = estimate_cycle(q, order, start_q, settings.speeds, cycle_params or settings.cycle_params())
     return JobPlan(holes, order, preset, estimate)
-
-
-def _reach_fields(reach):
-    return bool(reach.reachable), str(reach.violated), float(reach.excess), str(reach.message)

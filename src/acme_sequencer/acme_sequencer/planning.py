@@ -6,8 +6,9 @@ thesis' 62 mm/s); the tilts move during the X-Y move, so a segment lasts as long
 the two. Z retracts only to a clearance height above the panel between holes, never to home.
 
 The order minimises the total travel time from the start pose: the best of a nearest-neighbour tour
-and the serpentines by rows and by columns (a grid's optimum), improved by 2-opt and single-hole
-relocation (an open path from the start, vectorised with numpy) within a time budget.
+and the serpentines by rows and by columns (a grid's optimum), improved by 2-opt moves between near
+holes (neighbour lists from a KD-tree, an open path from the start) within a time budget. Memory and
+time grow as N log N: no N x N matrix.
 """
 import math
 import time
@@ -18,7 +19,7 @@ import numpy as np
 from .sequence import Phase
 
 __all__ = ['ActuatorSpeeds', 'CycleParams', 'CycleEstimate', 'HOLE_PHASES', 'move_time_s', 'travel_time_s',
-           'travel_time_matrix_s', 'order_holes', 'retract_d1_m', 'estimate_cycle']
+           'order_holes', 'retract_d1_m', 'estimate_cycle']
 
 #: The phases of one hole, in order, as the estimate reports them.
 HOLE_PHASES = (Phase.POSITIONING, Phase.CLAMPING, Phase.DRILLING, Phase.RETRACTING)
@@ -111,14 +112,12 @@ def travel_time_s(q_from, q_to, speeds=ActuatorSpeeds()):
     return np.maximum(xy, tilt)
 
 
-def travel_time_matrix_s(q, speeds=ActuatorSpeeds()):
-    """(N, N) travel times between all pairs of joint vectors ``q`` of shape (N, 5), s."""
-    q = np.asarray(q, dtype=float)
-    return travel_time_s(q[:, None, :], q[None, :, :], speeds)
+def order_holes(q, start_q, speeds=ActuatorSpeeds(), time_budget_s=2.0, neighbours=8):
+    """Order holes to minimise the total travel time from ``start_q``, in memory and time ~ N log N.
 
-
-def order_holes(q, start_q, speeds=ActuatorSpeeds(), time_budget_s=2.0):
-    """Order holes to minimise the total travel time from ``start_q``.
+    The best of a nearest-neighbour tour (over a KD-tree) and the serpentines by rows and by columns
+    (a grid's optimum), improved by 2-opt moves between each hole and its ``neighbours`` nearest
+    (no N x N matrix: 10,000 holes plan in a few seconds).
 
     Parameters
     ----------
@@ -127,7 +126,7 @@ def order_holes(q, start_q, speeds=ActuatorSpeeds(), time_budget_s=2.0):
     start_q : (5,) array
         Where the machine is when the job starts.
     time_budget_s : float
-        Wall-time budget of the 2-opt improvement (the nearest-neighbour tour is always complete).
+        Wall-time budget of the 2-opt improvement (the first tour is always complete).
 
     Returns
     -------
@@ -139,16 +138,13 @@ def order_holes(q, start_q, speeds=ActuatorSpeeds(), time_budget_s=2.0):
     if count <= 1:
         return list(range(count))
     nodes = np.vstack([np.asarray(start_q, dtype=float)[None, :], q])
-    cost = travel_time_matrix_s(nodes, speeds)
-    candidates = [_nearest_neighbour(cost)] + [[0] + [i + 1 for i in tour] for tour in _serpentines(q)]
-    tour = min(candidates, key=lambda candidate: _path_cost(cost, candidate))
-    deadline = time.monotonic() + time_budget_s
-    while True:
-        before = _path_cost(cost, tour)
-        tour = _relocate(cost, _two_opt(cost, tour, deadline), deadline)
-        if _path_cost(cost, tour) >= before - 1e-12 or time.monotonic() >= deadline:
-            break
-    return [node - 1 for node in tour[1:]]
+    points = _metric_points(nodes, speeds)
+    candidates = [_nearest_neighbour(nodes, points, speeds)]
+    candidates += [np.concatenate([[0], np.asarray(tour) + 1]) for tour in _serpentines(q)]
+    tour = min(candidates, key=lambda candidate: _path_cost(nodes, candidate, speeds))
+    tour = _two_opt(nodes, points, np.asarray(tour, dtype=np.int64), speeds, neighbours,
+                    time.monotonic() + time_budget_s)
+    return [int(node) - 1 for node in tour[1:]]
 
 
 def retract_d1_m(contact_d1_m, next_contact_d1_m, clearance_m, d1_max_m):
@@ -170,17 +166,18 @@ def estimate_cycle(q, order, start_q, speeds=ActuatorSpeeds(), params=CycleParam
     order = tuple(int(i) for i in order)
     times = np.zeros((len(order), len(HOLE_PHASES)))
     previous = np.asarray(start_q, dtype=float)
+    ceiling = previous[_Z]  # Z never rises above the start (home): the retract height saturates there
     press = move_time_s(params.clamp_press_depth_m, speeds.z_speed_m_s, speeds.z_accel_m_s2)
     for row, index in enumerate(order):
         target = q[index]
         following = q[order[row + 1]] if row + 1 < len(order) else target
-        clear_d1 = target[_Z] + params.clearance_m
+        clear_d1 = min(target[_Z] + params.clearance_m, ceiling)
         travel = float(travel_time_s(previous, target, speeds))
         if row == 0:
             travel = max(travel, float(move_time_s(previous[_Z] - clear_d1, speeds.z_speed_m_s,
                                                    speeds.z_accel_m_s2)))
         approach = move_time_s(clear_d1 - target[_Z], speeds.z_speed_m_s, speeds.z_accel_m_s2)
-        retract_to = max(target[_Z], following[_Z]) + params.clearance_m
+        retract_to = min(max(target[_Z], following[_Z]) + params.clearance_m, ceiling)
         retract = move_time_s(retract_to - target[_Z] + params.clamp_press_depth_m, speeds.z_speed_m_s,
                               speeds.z_accel_m_s2)
         times[row] = (travel, approach + press + params.per_hole_overhead_s, params.drill_time_s, retract)
@@ -189,85 +186,138 @@ def estimate_cycle(q, order, start_q, speeds=ActuatorSpeeds(), params=CycleParam
     return CycleEstimate(order, times)
 
 
+def _metric_points(nodes, speeds):
+    """Points whose Chebyshev distance tracks the travel time: motor A, motor B, tilts scaled to metres."""
+    scale = speeds.xy_motor_speed_m_s / speeds.tilt_speed_rad_s
+    return np.column_stack([nodes[:, _LA], nodes[:, _LB], nodes[:, _TB] * scale, nodes[:, _TA] * scale])
+
+
 def _serpentines(q, row_tolerance_m=1e-4):
-    """Boustrophedon tours of the holes by rows of X and of Y, from each corner: a grid's optimum."""
+    """Boustrophedon tours of the holes by rows of X and of Y, from each corner: a grid's optimum (N log N)."""
     x, y = (q[:, _LA] + q[:, _LB]) / 2.0, (q[:, _LB] - q[:, _LA]) / 2.0
     tours = []
     for along, across in ((x, y), (y, x)):
         rows = np.round(across / row_tolerance_m)
         for across_sign in (1, -1):
+            _, rank = np.unique(across_sign * rows, return_inverse=True)
             for along_sign in (1, -1):
-                tour = []
-                for number, row in enumerate(np.unique(across_sign * rows)):
-                    members = np.flatnonzero(across_sign * rows == row)
-                    direction = along_sign if number % 2 == 0 else -along_sign
-                    tour.extend(members[np.argsort(direction * along[members], kind='stable')].tolist())
-                tours.append(tour)
+                direction = np.where(rank % 2 == 0, along_sign, -along_sign)
+                tours.append(np.lexsort((direction * along, rank)).tolist())
     return tours
 
 
-def _nearest_neighbour(cost):
-    count = len(cost)
+def _scalar_cost(nodes, speeds):
+    """``cost(u, v)``: travel time between nodes u and v (as :func:`travel_time_s`, in plain floats: fast per pair)."""
+    nodes_list = nodes.tolist()
+    xy_v, xy_a = speeds.xy_motor_speed_m_s, speeds.xy_motor_accel_m_s2
+    tilt_v, tilt_a = speeds.tilt_speed_rad_s, speeds.tilt_accel_rad_s2
+    xy_ramp, tilt_ramp = xy_v * xy_v / xy_a, tilt_v * tilt_v / tilt_a
+
+    def cost(u, v):
+        a, b = nodes_list[u], nodes_list[v]
+        xy = max(abs(a[_LA] - b[_LA]), abs(a[_LB] - b[_LB]))
+        tilt = max(abs(a[_TB] - b[_TB]), abs(a[_TA] - b[_TA]))
+        t_xy = xy / xy_v + xy_v / xy_a if xy >= xy_ramp else 2.0 * math.sqrt(xy / xy_a)
+        t_tilt = tilt / tilt_v + tilt_v / tilt_a if tilt >= tilt_ramp else 2.0 * math.sqrt(tilt / tilt_a)
+        return max(t_xy, t_tilt)
+    return cost
+
+
+def _nearest_neighbour(nodes, points, speeds, first_k=8):
+    """Greedy tour from node 0: the next hole is the quickest of the nearest unvisited (KD-tree queries).
+
+    The tree holds the unvisited nodes and is rebuilt once half of them are visited, so a query
+    rarely meets visited ones: N log N overall.
+    """
+    from scipy.spatial import cKDTree
+
+    count = len(nodes)
+    cost = _scalar_cost(nodes, speeds)
     visited = np.zeros(count, dtype=bool)
-    tour = [0]
     visited[0] = True
+    tour = [0]
+    members = np.arange(1, count)
+    tree = cKDTree(points[members])
+    stale = 0
+    current = 0
     for _ in range(count - 1):
-        row = np.where(visited, np.inf, cost[tour[-1]])
-        nxt = int(np.argmin(row))
-        tour.append(nxt)
-        visited[nxt] = True
-    return tour
+        if stale > len(members) // 2:
+            members = members[~visited[members]]
+            tree = cKDTree(points[members])
+            stale = 0
+        k = min(first_k, len(members))
+        while True:
+            _, found = tree.query(points[current], k=k, p=np.inf)
+            found = members[np.atleast_1d(found)]
+            fresh = found[~visited[found]]
+            if len(fresh) or k == len(members):
+                break
+            k = min(k * 4, len(members))
+        here = current
+        current = min(fresh.tolist(), key=lambda node: cost(here, node))
+        visited[current] = True
+        stale += 1
+        tour.append(current)
+    return np.asarray(tour, dtype=np.int64)
 
 
-def _path_cost(cost, tour):
+def _path_cost(nodes, tour, speeds):
     tour = np.asarray(tour)
-    return float(cost[tour[:-1], tour[1:]].sum())
+    return float(travel_time_s(nodes[tour[:-1]], nodes[tour[1:]], speeds).sum())
 
 
-def _relocate(cost, tour, deadline):
-    """Or-opt: move single holes elsewhere in the path while that shortens it (fixed start)."""
-    tour = list(tour)
-    improved = True
-    while improved and time.monotonic() < deadline:
-        improved = False
-        for position in range(1, len(tour)):
-            node = tour[position]
-            prev = tour[position - 1]
-            nxt = tour[position + 1] if position + 1 < len(tour) else None
-            gain = cost[prev, node] + (cost[node, nxt] - cost[prev, nxt] if nxt is not None else 0.0)
-            rest = np.array(tour[:position] + tour[position + 1:])
-            # Insert between rest[k] and rest[k + 1] (or after the last).
-            after = np.append(rest[1:], -1)
-            insert = cost[rest, node] + np.where(after >= 0, cost[node, np.maximum(after, 0)]
-                                                 - cost[rest, np.maximum(after, 0)], 0.0)
-            best = int(np.argmin(insert))
-            if insert[best] < gain - 1e-12:
-                tour = list(rest[:best + 1]) + [node] + list(rest[best + 1:])
-                improved = True
+def _two_opt(nodes, points, tour, speeds, neighbours, deadline):
+    """Improve an open path with a fixed start by segment reversals between near holes (neighbour lists).
+
+    A move reconnects node ``a`` (position i) to one of its nearest ``c`` (position j), reversing the
+    path between; nodes whose edges changed are looked at again ("don't-look bits"), until no move
+    helps or the time is up.
+    """
+    from scipy.spatial import cKDTree
+
+    count = len(tour)
+    if count < 4:
+        return tour
+    k = min(neighbours + 1, count)
+    _, near = cKDTree(points).query(points, k=k, p=np.inf)
+    near = near[:, 1:].tolist()
+    cost = _scalar_cost(nodes, speeds)
+
+    position = np.empty(count, dtype=np.int64)
+    position[tour] = np.arange(count)
+    last = count - 1
+    queue = list(tour[1:].tolist())
+    queued = set(queue)
+    while queue and time.monotonic() < deadline:
+        a = queue.pop()
+        queued.discard(a)
+        i = int(position[a])
+        for c in near[a]:
+            j = int(position[c])
+            if j > i + 1:
+                # Reverse tour[i+1 .. j]: edges (a, t[i+1]), (c, t[j+1]) -> (a, c), (t[i+1], t[j+1]).
+                b = int(tour[i + 1])
+                d = int(tour[j + 1]) if j < last else -1
+                delta = cost(a, c) - cost(a, b)
+                if d >= 0:
+                    delta += cost(b, d) - cost(c, d)
+                low, high = i + 1, j
+            elif j < i - 1:
+                # Reverse tour[j+1 .. i]: edges (c, t[j+1]), (a, t[i+1]) -> (c, a), (t[j+1], t[i+1]).
+                b = int(tour[j + 1])
+                d = int(tour[i + 1]) if i < last else -1
+                delta = cost(c, a) - cost(c, b)
+                if d >= 0:
+                    delta += cost(b, d) - cost(a, d)
+                low, high = j + 1, i
+            else:
+                continue
+            if delta < -1e-12:
+                tour[low:high + 1] = tour[low:high + 1][::-1].copy()
+                position[tour[low:high + 1]] = np.arange(low, high + 1)
+                for node in (a, b, c, d):
+                    if node > 0 and node not in queued:
+                        queue.append(node)
+                        queued.add(node)
                 break
     return tour
-
-
-def _two_opt(cost, tour, deadline):
-    """Improve an open path with a fixed start by segment reversals until none helps or time is up."""
-    tour = np.array(tour)
-    count = len(tour)
-    improved = True
-    while improved and time.monotonic() < deadline:
-        improved = False
-        for i in range(1, count - 1):
-            # Reverse tour[i..j]: edges (i-1, i) and (j, j+1) become (i-1, j) and (i, j+1).
-            a, b = tour[i - 1], tour[i]
-            js = np.arange(i + 1, count)
-            c, d = tour[js], np.append(tour[js[:-1] + 1], -1)
-            tail_old = np.where(d >= 0, cost[c, np.maximum(d, 0)], 0.0)
-            tail_new = np.where(d >= 0, cost[b, np.maximum(d, 0)], 0.0)
-            delta = cost[a, c] + tail_new - cost[a, b] - tail_old
-            best = int(np.argmin(delta))
-            if delta[best] < -1e-12:
-                j = js[best]
-                tour[i:j + 1] = tour[i:j + 1][::-1]
-                improved = True
-            if time.monotonic() >= deadline:
-                break
-    return tour.tolist()

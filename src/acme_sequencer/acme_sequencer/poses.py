@@ -12,6 +12,10 @@ Two forms, both in millimetres and degrees (the only human-facing units of the p
 * CSV with a header naming the columns ``id`` (optional), ``x_mm``, ``y_mm``, ``z_mm``, ``a_deg``,
   ``b_deg`` in any order; ``#`` lines are comments.
 
+Files from CAD/CAM exports: a UTF-8 byte-order mark and CRLF line ends are accepted; numerals a
+person would not write although Python reads them (``2_50.0``, non-ASCII digits), a decimal comma,
+a semicolon-delimited CSV and a UTF-16 file are each refused with a message naming exactly that.
+
 X, Y, Z are the TCP position in {0} with Z where the nose meets the panel; A is the roll
 (tilt A, theta5) and B the pitch (tilt B, theta4). Every defect raises :class:`PosesFileError`
 naming the file, the line and the field; a value far outside the machine's workspace is taken for
@@ -19,6 +23,7 @@ a unit mistake (metres or inches for millimetres, radians for degrees...) and re
 pose just outside the limits is left to the inverse kinematics check, which names the limit.
 """
 import csv
+import hashlib
 import io
 import math
 import re
@@ -29,7 +34,8 @@ import numpy as np
 
 import acme_kinematics as ak
 
-__all__ = ['HolePose', 'PosesFileError', 'WorkspaceBox', 'load_poses', 'parse_poses', 'write_poses_text']
+__all__ = ['HolePose', 'PosesFileError', 'WorkspaceBox', 'format_number', 'load_poses', 'parse_poses',
+           'program_hash', 'write_poses_text']
 
 MM_TO_M = 1e-3
 #: How far outside the workspace a coordinate may lie before it is called a unit mistake.
@@ -41,6 +47,10 @@ MAX_FILE_BYTES = 16 * 1024 * 1024
 _CSV_COLUMNS = ('x_mm', 'y_mm', 'z_mm', 'a_deg', 'b_deg')
 _TEXT_FIELDS = ('X', 'Y', 'Z', 'A', 'B')
 _ID_PATTERN = re.compile(r'^[A-Za-z0-9_.:\-]{1,64}$')
+#: A numeral as a person writes it: ASCII digits, one decimal point, an optional exponent.
+_NUMERAL = re.compile(r'^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$', re.ASCII)
+_NON_FINITE = re.compile(r'^[+-]?(nan|inf|infinity)$', re.IGNORECASE)
+_DECIMAL_COMMA = re.compile(r'^[+-]?\d+,\d+$', re.ASCII)
 
 
 class PosesFileError(ValueError):
@@ -81,6 +91,16 @@ class WorkspaceBox:
         return cls(tuple(float(v) for v in low[[1, 2, 0]] + offset), tuple(float(v) for v in high[[1, 2, 0]] + offset))
 
 
+def format_number(value, decimals=2):
+    """``value`` with ``decimals`` places, never ``-0.00`` (a rounded negative zero prints as 0)."""
+    return f'{round(float(value), decimals) + 0.0:.{decimals}f}'
+
+
+def program_hash(data):
+    """SHA-256 (hex) of a program's content (bytes), for the job's journal and the run report."""
+    return hashlib.sha256(data).hexdigest()
+
+
 def load_poses(path, workspace=None):
     """Read a poses file (text or CSV, chosen by a ``.csv`` suffix or a comma in the first data line).
 
@@ -115,8 +135,10 @@ def parse_poses(data, name='<poses>', workspace=None, csv_form=None):
     data_lines = [(number, line) for number, line in enumerate(lines, 1) if _strip_comment(line)]
     if not data_lines:
         raise PosesFileError(f'{name}: no poses (the file is empty or holds only comments)')
+    first_number, first_line = data_lines[0]
+    _refuse_semicolon_csv(name, first_number, first_line)
     if csv_form is None:
-        csv_form = ',' in data_lines[0][1]
+        csv_form = ',' in first_line and not _decimal_comma_line(first_line)
     rows = _csv_rows(data_lines, name) if csv_form else _text_rows(data_lines, name)
     holes = []
     seen = {}
@@ -134,9 +156,8 @@ def write_poses_text(holes, path, header=''):
     out = [f'# {line}' for line in header.splitlines()]
     out.append('# id X_mm Y_mm Z_mm A_deg B_deg')
     for hole in holes:
-        x, y, z = (v / MM_TO_M for v in hole.position_m)
-        out.append(f'{hole.hole_id} {x:.3f} {y:.3f} {z:.3f} '
-                   f'{math.degrees(hole.tilt_a_rad):.3f} {math.degrees(hole.tilt_b_rad):.3f}')
+        values = [v / MM_TO_M for v in hole.position_m] + [math.degrees(hole.tilt_a_rad), math.degrees(hole.tilt_b_rad)]
+        out.append(' '.join([hole.hole_id] + [format_number(v, 3) for v in values]))
     Path(path).write_text('\n'.join(out) + '\n', encoding='utf-8')
 
 
@@ -145,6 +166,9 @@ def _decode(data, name):
         return data
     if len(data) > MAX_FILE_BYTES:
         raise PosesFileError(f'{name}: {len(data)} bytes, expected a poses file below {MAX_FILE_BYTES} bytes')
+    if data[:2] in (b'\xff\xfe', b'\xfe\xff') or _looks_utf16(data):
+        raise PosesFileError(f'{name}: UTF-16 encoded text (as some CAD exports write it), expected UTF-8: '
+                             f'save or export the file as UTF-8')
     nul = data.find(b'\x00')
     if nul >= 0:
         raise PosesFileError(f'{name}: binary file (NUL byte at offset {nul}), expected a text poses file')
@@ -156,8 +180,28 @@ def _decode(data, name):
                              f'{error.start}), expected a UTF-8 text poses file') from error
 
 
+def _looks_utf16(data):
+    """Text in UTF-16 without a byte-order mark: every other byte of the start is NUL."""
+    head = data[:64]
+    return len(head) >= 4 and (head[1::2].count(0) >= len(head) // 2 - 1 or head[0::2].count(0) >= len(head) // 2 - 1)
+
+
 def _strip_comment(line):
     return line.split('#', 1)[0].strip()
+
+
+def _refuse_semicolon_csv(name, number, line):
+    cells = [cell.strip().lower() for cell in _strip_comment(line).split(';')]
+    if len(cells) >= 5 and (set(_CSV_COLUMNS) <= set(cells) or ',' not in line or _decimal_comma_line(line, ';')):
+        raise PosesFileError(f'{name}:{number}: semicolon-delimited CSV (a spreadsheet with a decimal-comma locale), '
+                             f'expected commas between the columns and decimal points in the numbers: export '
+                             f'as CSV with "," as the delimiter')
+
+
+def _decimal_comma_line(line, separator=None):
+    """True for a data line whose numbers are written with a decimal comma (``181,9 235,47 ...``)."""
+    fields = _strip_comment(line).split(separator)
+    return any(_DECIMAL_COMMA.match(field.strip()) for field in fields)
 
 
 def _text_rows(data_lines, name):
@@ -165,8 +209,12 @@ def _text_rows(data_lines, name):
     for number, line in data_lines:
         fields = _strip_comment(line).split()
         if len(fields) not in (5, 6):
+            hint = ''
+            if len(fields) > 6 and all(_NUMERAL.match(f) for f in fields[-5:]):
+                hint = (f' (is {" ".join(fields[:-5])!r} one hole id with spaces? ids have no spaces: write '
+                        f'{"_".join(fields[:-5])!r})')
             raise PosesFileError(f'{name}:{number}: expected 5 fields (X Y Z A B) or 6 (id X Y Z A B), '
-                                 f'got {len(fields)}: {line.strip()!r}')
+                                 f'got {len(fields)}: {line.strip()!r}{hint}')
         if with_id is None:
             with_id = len(fields) == 6
             first_line = number
@@ -198,28 +246,44 @@ def _csv_rows(data_lines, name):
 
 def _check_id(hole_id, where):
     if not _ID_PATTERN.match(hole_id):
+        hint = f' (no spaces: write {"_".join(hole_id.split())!r})' if ' ' in hole_id.strip() else ''
         raise PosesFileError(f'{where}: field id: expected 1-64 characters of letters, digits, _ . : -, '
-                             f'got {hole_id!r}')
+                             f'got {hole_id!r}{hint}')
     return hole_id
+
+
+def _number(where, field_name, text):
+    """A numeral as a person writes it; ``float`` alone would also take ``2_50.0`` or non-ASCII digits."""
+    if _NUMERAL.match(text):
+        value = float(text)
+        if math.isfinite(value):
+            return value
+    if _NON_FINITE.match(text) or _NUMERAL.match(text):
+        raise PosesFileError(f'{where}: field {field_name}: expected a finite number, got {text!r}')
+    if _DECIMAL_COMMA.match(text):
+        raise PosesFileError(f'{where}: field {field_name}: decimal comma in {text!r}, expected a decimal point '
+                             f'({text.replace(",", ".")}): export the file with "." as the decimal separator')
+    if '_' in text and _NUMERAL.match(text.replace('_', '')):
+        raise PosesFileError(f'{where}: field {field_name}: {text!r} has a "_" digit separator, which a person '
+                             f'does not write in a coordinate (a typo?); expected plain digits')
+    if any(not c.isascii() for c in text):
+        odd = ', '.join(f'{c!r} (U+{ord(c):04X})' for c in text if not c.isascii())
+        raise PosesFileError(f'{where}: field {field_name}: non-ASCII character(s) {odd} in {text!r}, expected the '
+                             f'digits 0-9, "." and "-" only')
+    raise PosesFileError(f'{where}: field {field_name}: expected a number, got {text!r}')
 
 
 def _hole(where, hole_id, named_values, workspace):
     numbers = []
     for field_name, text in named_values:
-        try:
-            value = float(text)
-        except ValueError:
-            raise PosesFileError(f'{where}: field {field_name}: expected a number, got {text!r}') from None
-        if not math.isfinite(value):
-            raise PosesFileError(f'{where}: field {field_name}: expected a finite number, got {text!r}')
-        numbers.append(value)
+        numbers.append(_number(where, field_name, text))
     x_mm, y_mm, z_mm, a_deg, b_deg = numbers
     position_m = (x_mm * MM_TO_M, y_mm * MM_TO_M, z_mm * MM_TO_M)
     for axis, (field_name, _), value_m, low, high in zip('XYZ', named_values, position_m,
                                                           workspace.low_m, workspace.high_m):
         if not low - UNIT_MISTAKE_MARGIN_M <= value_m <= high + UNIT_MISTAKE_MARGIN_M:
             raise PosesFileError(
-                f'{where}: field {field_name}: {value_m / MM_TO_M:g} mm is far outside the workspace '
+                f'{where}: field {field_name}: {value_m / MM_TO_M + 0.0:g} mm is far outside the workspace '
                 f'{axis} [{low / MM_TO_M:.2f}, {high / MM_TO_M:.2f}] mm: poses files are in millimetres in the '
                 f'ACME base frame {{0}} (a unit mistake?)')
     for (field_name, _), value in zip(named_values[3:], (a_deg, b_deg)):

@@ -28,17 +28,19 @@ from std_srvs.srv import SetBool, Trigger
 
 import acme_kinematics as ak
 from acme_msgs_py.action import DrillSequence, MoveTo
-from acme_msgs_py.conversions import joint_state_to_vector, pose_to_matrix
+from acme_msgs_py.conversions import joint_state_to_vector
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
 from acme_msgs_py.msg import CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
 from acme_msgs_py.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
-from .job import plan_job
 from .journal import HoleJournal
+from .planning import retract_d1_m
+from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings
+from .validation import JobRequest, MachineLimits, check_request, validate_job
 
 __all__ = ['SequencerNode', 'main']
 
@@ -85,6 +87,8 @@ class SequencerNode(Node):
         self.settings = SequencerSettings.from_mapping(
             {name: self.get_parameter(name).value for name in SequencerSettings().as_parameters()})
         self.add_on_set_parameters_callback(self.parameters_callback)
+        #: Joint limits and the bridge's interlocks every goal is validated against (config/*.yaml).
+        self.limits = MachineLimits.from_config()
         self._plant = _PlantView()
         self._goal_lock = threading.Lock()
         self._active_job = None
@@ -207,17 +211,16 @@ class SequencerNode(Node):
 
     def _run(self, goal_handle, goal):
         try:
-            plan, journal = self._prepare(goal)
+            validated, journal = self._prepare(goal)
         except (ValueError, _Interrupt) as error:
-            # The message names the pose and the limit (or the defect).
+            # The message names the hole's file and line, the field and the limit (or the defect).
             return self._refuse(goal_handle, goal.job_id, str(error))
-        threshold = goal.clamp_force_threshold or self.settings.clamp_force_threshold_n
-        drill_time = goal.drill_time or self.settings.drill_time_s
+        plan, process = validated.plan, validated.process
         sequence = TaskSequence(plan.holes, plan.order, plan.preset, journal, goal.placement_confirmed,
                                 self.settings.attach_attempts, self.settings.max_consecutive_failures)
         self._sequence = sequence
         self._placement.clear()
-        job = _Job(goal_handle, goal.job_id, plan, sequence, threshold, drill_time, self._now_s())
+        job = _Job(goal_handle, goal.job_id, plan, sequence, process, self._now_s())
         self.get_logger().info(
             f'job {goal.job_id!r}: {len(plan.order)} holes to drill, {len(plan.preset)} decided before motion, '
             f'estimated {plan.estimate.total_s:.1f} s of drilling')
@@ -252,24 +255,26 @@ class SequencerNode(Node):
         return result
 
     def _prepare(self, goal):
-        """Check every pose with batch IPK and read the journal; returns (JobPlan, HoleJournal)."""
+        """Validate the goal (acme_sequencer.validation, with batch IPK) and read the journal.
+
+        Returns (ValidatedJob, HoleJournal); raises ValueError naming the hole's file, line and field.
+        """
+        request = JobRequest(goal.clamp_force_threshold, goal.drill_time, goal.retract, goal.skip_unreachable,
+                             goal.allow_large)
+        check_request(request, self.settings, self.limits)  # before asking the kinematics node anything
         if not goal.holes:
             raise ValueError('expected at least one hole in the goal, got none')
-        for name in ('clamp_force_threshold', 'drill_time'):
-            value = getattr(goal, name)
-            if not (math.isfinite(value) and value >= 0.0):
-                raise ValueError(f'{name}: expected >= 0 (0 = configured default), got {value}')
         journal = HoleJournal(self.settings.journal_dir, goal.job_id)
-        matrices = np.array([pose_to_matrix(hole.pose) for hole in goal.holes])
         response = self._call('kinematics/ipk_batch', BatchInverseKinematics.Request(
             poses=[hole.pose for hole in goal.holes]))
         q = np.array([_joint_vector_or_nan(js) for js in response.joint_states]).reshape(-1, 5)
         # Tilts of each pose as the joints reach them (A = theta5 roll, B = theta4 pitch).
-        poses = np.column_stack([matrices[:, :3, 3], q[:, TILT_A], q[:, TILT_B]])
-        plan = plan_job([hole.id for hole in goal.holes], poses, q, response.reachability, self.settings,
-                        ak.HOME_Q, journal.resume_decisions, goal.skip_unreachable, goal.clamp_force_threshold,
-                        goal.drill_time)
-        return plan, journal
+        holes = [HolePose(hole.id, (hole.pose.position.x, hole.pose.position.y, hole.pose.position.z),
+                          float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source)
+                 for i, hole in enumerate(goal.holes)]
+        validated = validate_job(holes, request, self.settings, self.limits, journal.resume_decisions,
+                                 reach=lambda _: (q, response.reachability))
+        return validated, journal
 
     def _wait_for_bridge(self):
         """True once the bridge's joint states arrive (wall-clock service timeout)."""
@@ -324,7 +329,7 @@ class SequencerNode(Node):
                 self._finish_move(job, handle)
             else:
                 # The bridge phases the move: Z up first if needed, then X-Y and tilts, then Z down.
-                self._move_joints(job, {Z: self._clear_d1(hole), **self._xy_tilt_targets(hole)})
+                self._move_joints(job, {Z: self._clear_d1(job, hole), **self._xy_tilt_targets(hole)})
         elif phase is Phase.CLAMPING:
             return self._clamp(job, hole)
         elif phase is Phase.DRILLING:
@@ -369,7 +374,7 @@ class SequencerNode(Node):
         The phase ends once Z is clear (measured); the next POSITIONING finishes the move, so the
         X-Y travel starts without another round trip (the tilts move with X-Y).
         """
-        retract_d1 = min(max(hole.q[Z], (following or hole).q[Z]) + self.settings.clearance_m, ak.HOME_Q[Z])
+        retract_d1 = retract_d1_m(hole.q[Z], (following or hole).q[Z], job.process.retract_clearance_m, ak.HOME_Q[Z])
         if following is None:
             self._move_joints(job, {Z: retract_d1})
             return
@@ -619,8 +624,9 @@ class SequencerNode(Node):
         return (f'cups not attached: {", ".join(cups)}; attach threshold {vacuum.attach_threshold / 1e3:.1f} kPa'
                 if cups else 'vacuum state stale')
 
-    def _clear_d1(self, hole):
-        return min(hole.q[Z] + self.settings.clearance_m, ak.HOME_Q[Z])
+    @staticmethod
+    def _clear_d1(job, hole):
+        return retract_d1_m(hole.q[Z], hole.q[Z], job.process.retract_clearance_m, ak.HOME_Q[Z])
 
     def _feedback(self, job):
         sequence = job.sequence
@@ -677,9 +683,10 @@ def _joint_vector_or_nan(joint_state):
 class _Job:
     """What the node tracks of the running goal (beside the state machine)."""
 
-    def __init__(self, goal_handle, job_id, plan, sequence, threshold_n, drill_time_s, t0_s):
+    def __init__(self, goal_handle, job_id, plan, sequence, process, t0_s):
         self.goal_handle, self.job_id, self.plan, self.sequence = goal_handle, job_id, plan, sequence
-        self.threshold_n, self.drill_time_s, self.t0_s = threshold_n, drill_time_s, t0_s
+        self.process, self.t0_s = process, t0_s
+        self.threshold_n, self.drill_time_s = process.clamp_force_threshold_n, process.drill_time_s
         self.attached = False
         self.safing = False
         self.drilling_announced = False

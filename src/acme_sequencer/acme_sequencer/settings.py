@@ -13,9 +13,12 @@ import yaml
 
 from .planning import ActuatorSpeeds, CycleParams
 
-__all__ = ['SequencerSettings', 'load_settings', 'default_journal_dir']
+__all__ = ['RETRACT_MODES', 'SequencerSettings', 'load_settings', 'default_journal_dir']
 
 _DRILL_END_MODES = ('time', 'feed_sensor')
+#: Retract heights between holes: ``clearance`` (clearance_m above the panel), ``safe``
+#: (safe_clearance_m above it: stringers, fixtures), ``home`` (Z fully retracted).
+RETRACT_MODES = ('clearance', 'safe', 'home')
 
 
 def default_journal_dir():
@@ -41,7 +44,11 @@ class SequencerSettings:
     press_overtravel_m : float
         How far past the panel contact the guarded press may go before it counts as "no panel".
     clearance_m : float
-        Retract height above the panel between holes.
+        Retract height above the panel between holes with ``retract: clearance``.
+    retract : str
+        Default retract height between holes (a job may choose another): one of :data:`RETRACT_MODES`.
+    safe_clearance_m : float
+        Retract height above the panel with ``retract: safe`` (panels with stringers and fixtures).
     drill_time_s : float
         Drilling time (>= 5 s in the thesis to avoid jamming).
     drill_end : str
@@ -67,6 +74,14 @@ class SequencerSettings:
     min_timeout_wall_s : float
         A ROS-time timeout fires only once this much wall time has passed too (a sim at many times
         real time would otherwise turn the graph's latency into faults).
+    min_hole_spacing_m : float
+        Holes closer than this (centre to centre) are refused: a duplicate or a typo.
+    max_holes : int
+        A job with more holes is refused unless the request allows a large job.
+    max_estimated_s : float
+        A job whose estimated drilling time is longer is refused unless the request allows a large job.
+    drill_time_margin_s : float
+        The drill time (and the feed-sensor timeout) must stay this far below the bridge's dead-man limit.
     optimise_order : bool
         Reorder holes for the least CoreXY travel time (False: file order).
     journal_dir : str
@@ -80,6 +95,8 @@ class SequencerSettings:
     clamp_timeout_s: float = 5.0
     press_overtravel_m: float = 0.003
     clearance_m: float = 0.003
+    retract: str = 'clearance'
+    safe_clearance_m: float = 0.025
     drill_time_s: float = 5.0
     drill_end: str = 'time'
     drill_timeout_s: float = 15.0
@@ -91,6 +108,10 @@ class SequencerSettings:
     service_timeout_wall_s: float = 5.0
     feedback_period_wall_s: float = 0.1
     min_timeout_wall_s: float = 1.0
+    min_hole_spacing_m: float = 0.003
+    max_holes: int = 5000
+    max_estimated_s: float = 28800.0
+    drill_time_margin_s: float = 5.0
     optimise_order: bool = True
     journal_dir: str = field(default_factory=default_journal_dir)
     speeds: ActuatorSpeeds = ActuatorSpeeds()
@@ -108,14 +129,20 @@ class SequencerSettings:
             raise ValueError(f'clamp_force_margin: expected >= 1, got {self.clamp_force_margin}')
         if self.drill_end not in _DRILL_END_MODES:
             raise ValueError(f'drill_end: expected one of {_DRILL_END_MODES}, got {self.drill_end!r}')
+        if self.retract not in RETRACT_MODES:
+            raise ValueError(f'retract: expected one of {RETRACT_MODES}, got {self.retract!r}')
         if self.drill_timeout_s < self.drill_time_s:
             raise ValueError(f'drill_timeout_s: expected >= drill_time_s ({self.drill_time_s}), '
                              f'got {self.drill_timeout_s}')
 
-    def cycle_params(self, clamp_force_threshold_n=None, drill_time_s=None):
-        """CycleParams for the estimate, with a goal's threshold (N) and drill time (s) where given."""
+    def retract_clearance_m(self, retract, d1_range_m):
+        """Height above the panel between holes for a retract mode (m); ``home`` spans the whole Z range."""
+        return {'clearance': self.clearance_m, 'safe': self.safe_clearance_m, 'home': d1_range_m}[retract]
+
+    def cycle_params(self, clamp_force_threshold_n=None, drill_time_s=None, clearance_m=None):
+        """CycleParams for the estimate, with a job's threshold (N), drill time (s) and retract clearance (m)."""
         threshold = clamp_force_threshold_n or self.clamp_force_threshold_n
-        return CycleParams(clearance_m=self.clearance_m, clamp_force_threshold_n=threshold,
+        return CycleParams(clearance_m=clearance_m or self.clearance_m, clamp_force_threshold_n=threshold,
                            drill_time_s=drill_time_s or self.drill_time_s)
 
     @classmethod
