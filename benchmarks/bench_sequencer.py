@@ -11,8 +11,13 @@
    rates lowered): the sequencer's resident memory sampled along the job must stay flat. Drill time
    0.2 s there: the figure is about memory, not cycle time.
 
+3. Planning at scale, each size in a process of its own: a 1,000- and a 10,000-hole program (a
+   jittered 2 mm grid) through the one validation (IPK, spacing, caps) and the planner (order and
+   estimate): plan time, the process's peak RSS (and its growth over the imports), and the cost of
+   one action-feedback message in the middle of the job (must not grow with N).
+
 Prints the figures, then one JSON line. ``python benchmarks/bench_sequencer.py [--holes N] [--speed S]
-[--big-holes N (0: skip)] [--max-speed S]``.
+[--big-holes N (0: skip)] [--max-speed S] [--plan-sizes 1000,10000]``.
 """
 import argparse
 import json
@@ -129,6 +134,64 @@ def memory(context, hole_count, journal_dir, speed):
             'rss_first_kib': int(rss[0]), 'rss_last_kib': int(rss[-1])}
 
 
+def _peak_rss_mib():
+    import resource
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def plan_figures(count):
+    """Validate and plan a ``count``-hole program in this process; feedback cost mid-job. Returns the figures."""
+    os.environ.setdefault('ACME_CONFIG_DIR', str(ROOT / 'config'))
+    from dataclasses import replace
+
+    from acme_msgs_py.action import DrillSequence
+    from acme_sequencer.poses import HolePose
+    from acme_sequencer.sequence import Event, TaskSequence
+    from acme_sequencer.sequencer_node import feedback_for
+    from acme_sequencer.settings import load_settings
+    from acme_sequencer.validation import JobRequest, MachineLimits, validate_job
+
+    settings = replace(load_settings(ROOT / 'config' / 'sequencer.yaml'), min_hole_spacing_m=0.0015)
+    limits = MachineLimits.from_config()
+    columns = 125
+    rng = np.random.default_rng(11)
+    index = np.arange(count)
+    x = 0.170 + 0.002 * (index % columns) + rng.uniform(-2e-4, 2e-4, count)
+    y = 0.200 + 0.002 * (index // columns) + rng.uniform(-2e-4, 2e-4, count)
+    holes = [HolePose(f'H{i:05d}', (float(x[i]), float(y[i]), -0.02775), 0.0, 0.0, f'bench.txt:{i + 1}')
+             for i in range(count)]
+    baseline = _peak_rss_mib()
+    started = time.perf_counter()
+    job = validate_job(holes, JobRequest(allow_large=True), settings, limits)
+    plan_s = time.perf_counter() - started
+    peak = _peak_rss_mib()
+    plan = job.plan
+    sequence = TaskSequence(plan.holes, plan.order, plan.preset, None, True)
+    t_s, phase = 0.0, sequence.start(0.0)
+    while sequence.done_count < count // 2:
+        t_s += 1.0
+        phase = sequence.handle(Event.PHASE_DONE, t_s)
+    calls = 2000
+    started = time.perf_counter()
+    for _ in range(calls):
+        feedback = feedback_for(DrillSequence.Feedback(), sequence, plan.estimate, 812.0, t_s)
+    feedback_us = (time.perf_counter() - started) / calls * 1e6
+    assert feedback.last_result.id and phase.value == feedback.phase
+    return {'holes': count, 'plan_s': plan_s, 'peak_rss_mib': peak, 'rss_growth_mib': peak - baseline,
+            'feedback_us': feedback_us, 'estimated_total_h': plan.estimate.total_s / 3600.0}
+
+
+def plan_at_scale(sizes):
+    """:func:`plan_figures` for each size, each in a fresh interpreter (a clean peak RSS)."""
+    import subprocess
+    results = []
+    for count in sizes:
+        done = subprocess.run([sys.executable, __file__, '--plan-only', str(count)], capture_output=True, text=True,
+                              timeout=600, check=True)
+        results.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    return results
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--holes', type=int, default=20, help='holes of the sample grid for the cycle time (<= 50)')
@@ -136,7 +199,17 @@ def main(argv=None):
     parser.add_argument('--big-holes', type=int, default=1000, help='holes of the memory run')
     parser.add_argument('--max-speed', type=float, default=20.0,
                         help='sim factor of the memory run (the fastest the bridge tracks moves at on 2 cores)')
+    parser.add_argument('--plan-sizes', default='1000,10000', help='program sizes of the planning figures ("": skip)')
+    parser.add_argument('--plan-only', type=int, help=argparse.SUPPRESS)   # one size, in this process (JSON)
     args = parser.parse_args(argv)
+    if args.plan_only:
+        print(json.dumps(plan_figures(args.plan_only)))
+        return 0
+    scale = plan_at_scale([int(n) for n in args.plan_sizes.split(',') if n.strip()])
+    for row in scale:
+        print(f'planning {row["holes"]:>6} holes: validate + order + estimate {row["plan_s"]:.2f} s, peak RSS '
+              f'{row["peak_rss_mib"]:.0f} MiB (+{row["rss_growth_mib"]:.0f} MiB over the imports), one feedback '
+              f'message mid-job {row["feedback_us"]:.0f} us', flush=True)
 
     from acme_msgs_py.domain import isolate_ros_domain
     isolate_ros_domain()
@@ -193,6 +266,11 @@ def main(argv=None):
         'sim_real_time_factor': args.speed,
         'software_overhead_per_hole_ms': round(cycle['overhead_per_hole_s'] * 1e3, 2),
     }
+    for row in scale:
+        figures.update({f'plan_{row["holes"]}_s': round(row['plan_s'], 3),
+                        f'plan_{row["holes"]}_peak_rss_mib': round(row['peak_rss_mib'], 1),
+                        f'plan_{row["holes"]}_rss_growth_mib': round(row['rss_growth_mib'], 1),
+                        f'feedback_{row["holes"]}_us': round(row['feedback_us'], 1)})
     if mem is not None:
         figures.update({'memory_job_holes': args.big_holes, 'memory_sim_real_time_factor': args.max_speed,
                         'memory_rss_start_mib': round(mem['rss_first_kib'] / 1024, 2),

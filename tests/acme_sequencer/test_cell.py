@@ -63,7 +63,7 @@ def test_a_sequencer_crash_mid_hole_then_resume_drills_no_hole_twice(processes, 
     # DDS still lists the dead server for its lease: wait for the new process's own greeting.
     assert client.wait_for(lambda: any(d == 'sequencer started' for _, d in client.handshakes), 20.0)
     assert client.drill_client.wait_for_sequencer(20.0)
-    second = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=1.0)
+    second = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=1.0, resume=True)
     assert second.result is not None, second
     got = {h.id: Outcome(h.outcome) for h in second.result.holes}
     assert got == {h.hole_id: Outcome.UNCONFIRMED if h is holes[1] else

@@ -52,7 +52,7 @@ def test_a_retried_hole_that_had_drilled_stays_blocked(journal):
     assert journal.resume_decisions([('H1', POSE)])['H1'][0] is Resume.UNCONFIRMED
 
 
-def test_a_write_cut_short_by_a_crash_is_ignored_and_closed_off(journal):
+def test_a_write_cut_short_by_a_crash_is_ignored_and_set_aside(journal):
     journal.hole_started('H1', 0, POSE, 1.0)
     journal.close()
     with open(journal.path, 'ab') as raw:
@@ -61,7 +61,8 @@ def test_a_write_cut_short_by_a_crash_is_ignored_and_closed_off(journal):
     assert journal.truncated_lines == [2]
     reopened = HoleJournal(journal.directory, 'job-1')
     reopened.hole_started('H2', 1, OTHER, 2.0)
-    assert set(reopened.replay()) == {'H1', 'H2'} and reopened.truncated_lines == [2]
+    assert set(reopened.replay()) == {'H1', 'H2'} and reopened.truncated_lines == []
+    assert reopened.partial_path.read_bytes() == b'{"event": "end", "hole": "H1", "outc\n'
 
 
 def test_a_corrupt_complete_line_is_an_error(journal):
@@ -76,7 +77,7 @@ def test_a_corrupt_complete_line_is_an_error(journal):
 
 def test_a_changed_pose_under_the_same_job_is_refused(journal):
     journal.hole_started('H1', 0, POSE, 1.0)
-    with pytest.raises(JournalError, match=r"hole 'H1' was journalled at pose \(0\.3, .*new job id"):
+    with pytest.raises(JournalError, match=r"hole 'H1' was journalled at pose \(0\.3, .*a hole is its id and its pose"):
         journal.resume_decisions([('H1', OTHER)])
 
 

@@ -61,9 +61,12 @@ def test_a_small_job_drills_every_hole_once_with_the_handshake(graph, client):
     assert client.drill_client.release()[0]
     assert client.wait_for(lambda: client.handshakes and client.handshakes[-1][0] == CellHandshake.RELEASED)
 
-    again = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=QUICK_DRILL_S)
-    assert {Outcome(h.outcome) for h in again.result.holes} == {Outcome.SKIPPED}
-    assert all(h.reason == 'already drilled (journal)' for h in again.result.holes)
+    # The next panel with the same program is a new job; this finished one is never silently reused.
+    for resume in (False, True):
+        again = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=QUICK_DRILL_S,
+                                          resume=resume)
+        assert again.exit_code() == 1 and not again.result.holes
+        assert f"job {job!r} is finished" in again.result.message and '--panel' in again.result.message
     assert client.drill_counts(holes) == {h.hole_id: 1 for h in holes}
 
 
@@ -147,7 +150,7 @@ def test_a_fault_while_drilling_stops_safely_and_journals_the_hole(graph, client
 
     client.inject('clear')
     client.vacuum_off()   # the cell releases ACME and places it again before the job resumes
-    resumed = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=QUICK_DRILL_S)
+    resumed = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=QUICK_DRILL_S, resume=True)
     assert outcomes(resumed) == {holes[0].hole_id: Outcome.SKIPPED, holes[1].hole_id: Outcome.UNCONFIRMED,
                                  holes[2].hole_id: Outcome.DRILLED}
     assert resumed.result.holes[1].reason.startswith('UNCONFIRMED')

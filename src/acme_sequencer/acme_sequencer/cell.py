@@ -187,7 +187,7 @@ def main(argv=None):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    from .drill_cli import DrillClient, default_job_id, finish_run, run_with_progress
+    from .drill_cli import DrillClient, finish_run, job_id_for, program_name, run_with_progress
     from .poses import PosesFileError, load_poses
 
     try:
@@ -212,8 +212,8 @@ def main(argv=None):
             return 3
         print(f'acme-cell: drilling {len(holes)} holes of {poses_path}')
         started = time.monotonic()
-        run = run_with_progress(client, holes, default_job_id(poses_path), prompt_operator=False,
-                                progress=not args.no_progress)
+        run = run_with_progress(client, holes, job_id_for(program_name(poses_path)), prompt_operator=False,
+                                progress=not args.no_progress, program=program_name(poses_path))
         if run is None:
             return 130
         code = finish_run(client, run, args.report_dir)

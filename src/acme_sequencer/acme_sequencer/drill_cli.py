@@ -1,13 +1,21 @@
-"""`acme-drill --poses FILE`: send a drilling job to the sequencer, show its progress, report it.
+"""`acme-drill --poses FILE [--panel SERIAL]`: drill a panel with a program, show the progress, report it.
 
 (The same program is ``ros2 run acme_sequencer drill --poses FILE`` on a ROS install.)
+
+A poses file is a *program*; each panel drilled with it is a *job* with its own id and journal:
+``--panel SN-0042`` names the job ``<program>--SN-0042``; without ``--panel`` every run is a new job
+(``<program>--<UTC time>``). ``--resume`` continues the last unfinished job of the program (or the
+one ``--panel`` names), showing what was drilled and asking (``--yes`` answers). A finished job is
+never reused. An UNCONFIRMED hole is decided by ``acme-drill resolve JOB HOLE --as
+drilled|redrill|skip`` (journalled with time and who), never by editing the program.
 
 - ``--dry-run`` validates the file, checks every pose against the joint limits with the kinematics
   core, reads the journal of the job (read-only) and prints the planned order and the estimated cycle
   time: no graph needed, nothing moves.
 - Otherwise the job goes to ``<namespace>/drill_sequence``; a progress bar shows the hole, phase and
-  clamp force; the operator is asked to confirm placement (``--yes``: the goal says placement is
-  already confirmed, e.g. by the cell); Ctrl-C cancels safely (drill off, Z retracted, the hole
+  clamp force; the operator is asked to confirm placement on the terminal (``--yes``: the goal says
+  placement is already confirmed, e.g. by the cell; without ``--yes`` and without a terminal the
+  command refuses to start: a closed stdin never confirms anything); Ctrl-C cancels safely (drill off, Z retracted, the hole
   journalled) and a second Ctrl-C leaves at once. At the end: a per-hole table, a run report
   (``<report-dir>/<job>-<time>-holes.csv``, ``-trace.csv``, ``-trace.png``; default ``runs/``).
 
@@ -16,32 +24,64 @@ job stopped, 2 bad input (poses file, unreachable pose, settings), 3 no sequence
 130 cancelled.
 """
 import argparse
+import getpass
 import hashlib
 import math
+import os
 import signal
 import sys
 import threading
 import time
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .journal import HoleJournal, JournalError, job_id_from_text
-from .poses import PosesFileError, format_number, load_poses
+from .journal import RESOLUTIONS, HoleJournal, JournalError, job_id_from_text
+from .poses import PosesFileError, format_number, load_poses, program_hash
 from .report import HoleRow, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
 from .sequence import HOLE_PHASES_IN_ORDER, Outcome
 from .settings import RETRACT_MODES, SequencerSettings, load_settings
 from .validation import JobRequest, JobValidationError, MachineLimits, validate_job
 
-__all__ = ['main', 'DrillClient', 'JobRun', 'default_job_id', 'dry_run']
+__all__ = ['main', 'DrillClient', 'JobRun', 'dry_run', 'job_id_for', 'last_unfinished_job', 'program_name',
+           'resolve_main']
 
 THESIS_CYCLE_S = 12.0
 EXIT_OK, EXIT_HOLES, EXIT_INPUT, EXIT_NO_SEQUENCER, EXIT_CANCELLED = 0, 1, 2, 3, 130
 
 
-def default_job_id(path):
-    """``<file stem>-<8 hex of the content's SHA-1>``: the same file resumes, a changed one starts afresh."""
-    digest = hashlib.sha1(Path(path).read_bytes()).hexdigest()[:8]
-    return job_id_from_text(f'{Path(path).stem}-{digest}')
+def program_name(path):
+    """The program's name: the poses file's stem, file-name safe."""
+    return job_id_from_text(Path(path).stem)
+
+
+def job_id_for(program, panel=None):
+    """``<program>--<panel>``; without a panel a new job per call (``<program>--<UTC time>-<4 hex>``)."""
+    if not panel:
+        panel = time.strftime('%Y%m%dT%H%M%SZ', time.gmtime()) + f'-{uuid.uuid4().hex[:4]}'
+    return job_id_from_text(f'{program}--{panel}')
+
+
+def last_unfinished_job(journal_dir, program):
+    """Id of the newest unfinished job of ``program`` in ``journal_dir``, or None."""
+    best = None
+    for path in Path(journal_dir).glob('*.jsonl'):
+        journal = HoleJournal(journal_dir, path.stem)
+        try:
+            journal.replay()
+        except JournalError:
+            continue
+        runs = journal.job.runs
+        if runs and runs[0].get('program') == program and not journal.job.finished:
+            stamp = runs[-1]['wall_time']
+            if best is None or stamp > best[0]:
+                best = (stamp, path.stem)
+    return best and best[1]
+
+
+def operator_name():
+    """Who runs the command: ``$ACME_OPERATOR``, else the login name."""
+    return os.environ.get('ACME_OPERATOR') or getpass.getuser()
 
 
 @dataclass
@@ -148,7 +188,7 @@ class DrillClient:
         self._abandon.set()
 
     def drill(self, holes, job_id, placement_confirmed=False, request=None, timeout_s=None, lost_after_s=30.0,
-              **request_values):
+              resume=False, program='', program_hash='', panel_id='', operator='', **request_values):
         """Send a job and wait for its result.
 
         Parameters
@@ -158,6 +198,10 @@ class DrillClient:
         request : JobRequest, optional
             Clamp force, drill time, retract, skip_unreachable, allow_large; or give its fields as keywords
             (``drill_time_s=1.0``).
+        resume : bool
+            Continue the existing unfinished job ``job_id`` (False: the job must be new).
+        program, program_hash, panel_id, operator : str
+            What the journal and the run report record about the job.
         timeout_s : float, optional
             Wall-clock limit; the job is cancelled when it passes.
         lost_after_s : float
@@ -177,7 +221,8 @@ class DrillClient:
                                   placement_confirmed=placement_confirmed,
                                   clamp_force_threshold=float(request.clamp_force_threshold_n),
                                   drill_time=float(request.drill_time_s), retract=request.retract,
-                                  allow_large=request.allow_large)
+                                  allow_large=request.allow_large, resume=resume, program=program,
+                                  program_hash=program_hash, panel_id=panel_id, operator_name=operator)
         goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform()), source=h.source) for h in holes]
         run = JobRun(job_id)
         self._abandon.clear()
@@ -248,7 +293,7 @@ class DrillClient:
             self.on_feedback(feedback)
 
 
-def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None):
+def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None, resume=False):
     """Validate and plan a job without ROS (the checks of a live run): prints the order and the estimate.
 
     Returns an exit status.
@@ -257,6 +302,7 @@ def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None
     limits = limits or MachineLimits.from_config()
     journal = HoleJournal(settings.journal_dir, job_id)
     try:
+        journal.check_goal(resume)
         validated = validate_job(holes, request, settings, limits, journal.resume_decisions)
     except (JobValidationError, JournalError) as error:
         print(f'refused: {error}', file=out)
@@ -293,9 +339,14 @@ def _parse_args(argv):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--poses', required=True, type=Path,
                         help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV)')
-    parser.add_argument('--job-id', help='journal key (default: file stem + content hash; the same id resumes)')
+    parser.add_argument('--panel', help='the panel drilled (e.g. its serial number): job id <program>--<panel>')
+    parser.add_argument('--resume', action='store_true',
+                        help='continue the last unfinished job of this program (or of --panel), after showing it')
+    parser.add_argument('--job-id', help='explicit job id (default: <program>--<panel>, or a new one per run)')
+    parser.add_argument('--operator', default=None, help='who runs the job (default $ACME_OPERATOR or the login name)')
     parser.add_argument('--namespace', default='/acme', help='the ACME graph namespace (default /acme)')
-    parser.add_argument('--yes', action='store_true', help='placement already confirmed (no operator prompt)')
+    parser.add_argument('--yes', action='store_true',
+                        help='placement already confirmed and --resume agreed (no prompt; needed without a terminal)')
     parser.add_argument('--dry-run', action='store_true', help='validate and plan only; no graph needed')
     parser.add_argument('--skip-unreachable', action='store_true', help='skip unreachable poses instead of refusing')
     parser.add_argument('--clamp-force', type=float, default=0.0, metavar='N',
@@ -327,22 +378,107 @@ def _settings(path):
 
 
 def main(argv=None):
-    """Entry point of ``acme-drill``."""
-    args = _parse_args(sys.argv[1:] if argv is None else argv)
+    """Entry point of ``acme-drill`` (and of ``acme-drill resolve``)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ['resolve']:
+        return resolve_main(argv[1:])
+    args = _parse_args(argv)
+    if not args.dry_run and not args.yes and not _interactive():
+        print('acme-drill: no terminal to confirm placement on (stdin is not a terminal): give --yes when the cell '
+              'confirms placement, or run from a terminal', file=sys.stderr)
+        return EXIT_INPUT
     try:
         holes = load_poses(args.poses)
         settings = _settings(args.settings)
-        job_id = args.job_id or default_job_id(args.poses)
-    except (PosesFileError, ValueError) as error:
+        program = program_name(args.poses)
+        job_id = args.job_id or (job_id_for(program, args.panel) if args.panel or not args.resume
+                                 else last_unfinished_job(settings.journal_dir, program))
+        if job_id is None:
+            raise ValueError(f'--resume: no unfinished job of program {program!r} in {settings.journal_dir}')
+        identity = dict(resume=args.resume, program=program, program_hash=program_hash(args.poses.read_bytes()),
+                        panel_id=args.panel or '', operator=args.operator or operator_name())
+    except (PosesFileError, ValueError, OSError) as error:
         print(f'acme-drill: {error}', file=sys.stderr)
+        return EXIT_INPUT
+    if args.resume and not _agree_to_resume(settings.journal_dir, job_id, args.yes or args.dry_run):
         return EXIT_INPUT
     request = JobRequest(args.clamp_force, args.drill_time, args.retract, args.skip_unreachable, args.allow_large)
     if args.dry_run:
-        return dry_run(holes, settings, job_id, request)
-    return _run_live(args, holes, job_id, request)
+        return dry_run(holes, settings, job_id, request, resume=args.resume)
+    return _run_live(args, holes, job_id, request, identity)
 
 
-def _run_live(args, holes, job_id, request):
+def _interactive():
+    try:
+        return sys.stdin is not None and sys.stdin.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+def _agree_to_resume(journal_dir, job_id, agreed):
+    """Show what the job's journal holds and ask to continue it; True when agreed."""
+    journal = HoleJournal(journal_dir, job_id)
+    try:
+        states = journal.summary()
+    except JournalError as error:
+        print(f'acme-drill: {error}', file=sys.stderr)
+        return False
+    runs = journal.job.runs
+    first = runs[0] if runs else {}
+    print(f'job {job_id}: program {first.get("program", "?")}, panel {first.get("panel_id") or "-"}, '
+          f'{len(runs)} run(s), first by {first.get("operator") or "?"}', file=sys.stderr)
+    for state, ids in sorted(states.items()):
+        shown = ', '.join(ids[:10]) + (f' (and {len(ids) - 10} more)' if len(ids) > 10 else '')
+        print(f'  {len(ids):>5} {state}: {shown}', file=sys.stderr)
+    if states.get('UNCONFIRMED'):
+        print(f'  UNCONFIRMED holes are not drilled again: decide each with acme-drill resolve {job_id} HOLE '
+              f'--as drilled|redrill|skip', file=sys.stderr)
+    if agreed:
+        return True
+    print(f'continue job {job_id}? [y/N] ', end='', file=sys.stderr, flush=True)
+    answer = sys.stdin.readline()
+    if answer.strip().lower() not in ('y', 'yes'):
+        print('not resumed' + (' (stdin closed)' if not answer else ''), file=sys.stderr)
+        return False
+    return True
+
+
+def resolve_main(argv):
+    """``acme-drill resolve JOB HOLE --as drilled|redrill|skip``: decide an UNCONFIRMED hole (journalled)."""
+    parser = argparse.ArgumentParser(prog='acme-drill resolve', description=resolve_main.__doc__.split(': ', 1)[1])
+    parser.add_argument('job', help='job id (as acme-drill printed it)')
+    parser.add_argument('hole', help='hole id')
+    parser.add_argument('--as', dest='resolution', required=True, choices=RESOLUTIONS,
+                        help='drilled: inspected and complete; redrill: drill it on the next --resume; skip: leave it')
+    parser.add_argument('--operator', default=None, help='who decides (default $ACME_OPERATOR or the login name)')
+    parser.add_argument('--note', default='', help='why (e.g. "bore gauged 4.82 mm")')
+    parser.add_argument('--settings', type=Path, help='sequencer settings (journal_dir; default config/sequencer.yaml)')
+    args = parser.parse_args(argv)
+    try:
+        journal = HoleJournal(_settings(args.settings).journal_dir, args.job)
+        journal.acquire(f'acme-drill resolve (operator {args.operator or operator_name()})')
+    except (ValueError, OSError) as error:
+        print(f'acme-drill resolve: {error}', file=sys.stderr)
+        return EXIT_INPUT
+    try:
+        record = journal.replay().get(args.hole)
+        if record is None:
+            raise JournalError(f'job {args.job!r} has no hole {args.hole!r} in its journal {journal.path}')
+        if record.state != 'UNCONFIRMED':
+            raise JournalError(f'hole {args.hole!r} of job {args.job!r} is {record.state}, not UNCONFIRMED: '
+                               f'nothing to resolve')
+        journal.hole_resolved(args.hole, args.resolution, args.operator or operator_name(), args.note)
+    except (JournalError, OSError) as error:
+        print(f'acme-drill resolve: {error}', file=sys.stderr)
+        return EXIT_INPUT
+    finally:
+        journal.release()
+    print(f'job {args.job}: hole {args.hole} resolved as {args.resolution} (journal {journal.path}); '
+          f'continue the job with acme-drill --poses PROGRAM --resume --job-id {args.job}')
+    return EXIT_OK
+
+
+def _run_live(args, holes, job_id, request, identity):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -353,8 +489,9 @@ def _run_live(args, holes, job_id, request):
             print(f'acme-drill: no sequencer at {client.namespace}/drill_sequence (start the graph, e.g. acme-cell, '
                   f'or check --namespace and ROS_DOMAIN_ID)', file=sys.stderr)
             return EXIT_NO_SEQUENCER
+        print(f'job {job_id}', file=sys.stderr)
         run = run_with_progress(client, holes, job_id, prompt_operator=not args.yes, placement_confirmed=args.yes,
-                                request=request, timeout_s=args.timeout, progress=not args.no_progress)
+                                request=request, timeout_s=args.timeout, progress=not args.no_progress, **identity)
         if run is None:
             return EXIT_CANCELLED
         return finish_run(client, run, args.report_dir, release=args.release)
@@ -389,8 +526,13 @@ def run_with_progress(client, holes, job_id, prompt_operator=True, progress=True
         bar.write(f'\n>>> {message}')
         bar.write('>>> press Enter once ACME is placed on the panel (Ctrl-C cancels)')
         try:
-            sys.stdin.readline()
+            line = sys.stdin.readline()
         except (OSError, ValueError):
+            line = ''
+        if not line:
+            # End of file is no confirmation: nobody looked at the panel.
+            bar.write('stdin closed: placement NOT confirmed; cancelling the job')
+            client.cancel()
             return
         _, reply = client.confirm_placement()
         bar.write(f'placement: {reply}')

@@ -78,15 +78,20 @@ def plan_job(hole_ids, poses_m_rad, q, settings, start_q, resume=None, skipped=N
         if hole.index in preset or decision is Resume.DRILL:
             continue
         if decision is Resume.SKIP_DRILLED:
+            why = f'resolved as drilled by {record.resolved_by}' if record.resolution else 'already drilled'
             preset[hole.index] = HoleResult(hole.index, hole.hole_id, Outcome.SKIPPED,
-                                            'already drilled (journal)', record.started_s, record.ended_s,
+                                            f'{why} (journal)', record.started_s, record.ended_s,
                                             record.peak_clamp_force_n, record.drill_time_s)
+        elif decision is Resume.SKIP_RESOLVED:
+            preset[hole.index] = HoleResult(hole.index, hole.hole_id, Outcome.SKIPPED,
+                                            f'skipped: resolved as skip by {record.resolved_by} (journal)')
         else:
             what = 'its drill had started' if record.drill_on else 'it was started'
             preset[hole.index] = HoleResult(
                 hole.index, hole.hole_id, Outcome.UNCONFIRMED,
-                f'UNCONFIRMED: {what} in an earlier run but not confirmed complete; inspect it (it is not drilled '
-                f'again; remove it from the goal or use a new job id once resolved)', record.started_s)
+                f'UNCONFIRMED: {what} in an earlier run but not confirmed complete; inspect it and decide with '
+                f'acme-drill resolve JOB {hole.hole_id} --as drilled|redrill|skip (not drilled again until then)',
+                record.started_s)
     to_drill = [hole.index for hole in holes if hole.index not in preset]
     local = order_holes(q[to_drill], start_q, settings.speeds) if settings.optimise_order \
         else list(range(len(to_drill)))

@@ -10,6 +10,7 @@ and the serpentines by rows and by columns (a grid's optimum), improved by 2-opt
 holes (neighbour lists from a KD-tree, an open path from the start) within a time budget. Memory and
 time grow as N log N: no N x N matrix.
 """
+import functools
 import math
 import time
 from dataclasses import dataclass, fields
@@ -88,9 +89,15 @@ class CycleEstimate:
             return {phase: 0.0 for phase in HOLE_PHASES}
         return {phase: float(t) for phase, t in zip(HOLE_PHASES, self.phase_times_s.mean(axis=0))}
 
+    @functools.cached_property
+    def _left_after_s(self):
+        """(N + 1,) s: estimated time of the holes from each position on (O(1) per feedback message)."""
+        per_hole = self.phase_times_s.sum(axis=1)
+        return np.concatenate([np.cumsum(per_hole[::-1])[::-1], [0.0]])
+
     def remaining_s(self, done_count, current_phase_elapsed_s=0.0):
         """Estimated time left after ``done_count`` holes, less what the current hole already spent."""
-        left = float(self.phase_times_s[done_count:].sum()) - current_phase_elapsed_s
+        left = float(self._left_after_s[min(done_count, len(self.order))]) - current_phase_elapsed_s
         return max(left, 0.0)
 
 

@@ -15,7 +15,12 @@ owns every decision: the hole order, each hole's outcome, the journal records an
 Fault policy (:data:`DEFAULT_FAULT_POLICY`): clamp force not reached in time fails the hole and the
 job goes on with the next one (the thesis' failures near fixture bolts: no room for the nose), unless
 ``max_consecutive_failures`` holes failed in a row; vacuum loss (ACME may be sliding: the holes'
-reference is lost), a bridge fault, a lost bridge and a cancel stop the job. A stopped job never
+reference is lost), a bridge fault, a lost bridge, a journal write that failed (disk full, read-only:
+what happens could no longer be recorded) and a cancel stop the job.
+
+Outcome labels say what happened: a hole whose drill never came on (the bridge refused it) is FAILED
+and may be drilled again; one whose drill may have come on is FAILED "partly drilled" and stays
+UNCONFIRMED for later goals until an operator resolves it. A stopped job never
 resumes its motion: a new goal starts again from homing, and the journal decides per hole.
 """
 import math
@@ -61,6 +66,7 @@ class Event(Enum):
     VACUUM_LOST = 'vacuum_lost'
     BRIDGE_FAULT = 'bridge_fault'
     BRIDGE_LOST = 'bridge_lost'
+    JOURNAL_ERROR = 'journal_error'
     CANCEL = 'cancel'
 
 
@@ -86,6 +92,7 @@ DEFAULT_FAULT_POLICY = {
     Event.VACUUM_LOST: Continuation.STOP,
     Event.BRIDGE_FAULT: Continuation.STOP,
     Event.BRIDGE_LOST: Continuation.STOP,
+    Event.JOURNAL_ERROR: Continuation.STOP,
     Event.CANCEL: Continuation.STOP,
     Event.ATTACH_FAILED: Continuation.STOP,
 }
@@ -113,6 +120,8 @@ class HoleResult:
     end_s: float = math.nan
     peak_clamp_force_n: float = math.nan
     drill_time_s: float = math.nan
+    #: Measurements for the run report (measured pose, mean force, feed end, vibration, wall times...).
+    details: dict = None
 
 
 class TaskSequence:
@@ -161,6 +170,11 @@ class TaskSequence:
         self.message = ''
         self._hole_start_s = math.nan
         self._drill_started = False
+        self._done_count = 0
+        #: The HoleResult of the drilling order that finished last (None before the first).
+        self.last_finished = None
+        #: The OSError of a failed journal write (the job stops; nothing more is written).
+        self.journal_error = None
 
     @property
     def current(self):
@@ -171,8 +185,8 @@ class TaskSequence:
 
     @property
     def done_count(self):
-        """Holes of the drilling order already finished (drilled or failed)."""
-        return sum(1 for i in self.order if i in self.results)
+        """Holes of the drilling order already finished (drilled or failed); O(1), for every feedback."""
+        return self._done_count
 
     def next_hole(self):
         """The JobHole after the current one in drilling order, or None."""
@@ -188,7 +202,8 @@ class TaskSequence:
         self._expect(Phase.IDLE)
         return self._enter(Phase.HOMING, t_s)
 
-    def handle(self, event, t_s, detail='', peak_clamp_force_n=math.nan, drill_time_s=math.nan):
+    def handle(self, event, t_s, detail='', peak_clamp_force_n=math.nan, drill_time_s=math.nan, drill_came_on=None,
+               details=None):
         """Report how the current phase's action ended; returns the next phase.
 
         Parameters
@@ -200,11 +215,15 @@ class TaskSequence:
             What happened, for the hole's reason and the operator.
         peak_clamp_force_n, drill_time_s : float
             Measured during the hole so far (N, s).
+        drill_came_on : bool or None
+            False: the drill was refused and never came on (the hole may be drilled again); None: unknown.
+        details : dict, optional
+            The hole's measurements for the journal and the run report.
         """
         if self.phase in TERMINAL_PHASES or self.phase is Phase.IDLE:
             raise ValueError(f'expected a running sequence, got phase {self.phase.name} (event {event.name})')
         if event is Event.PHASE_DONE:
-            return self._phase_done(t_s, peak_clamp_force_n, drill_time_s)
+            return self._phase_done(t_s, peak_clamp_force_n, drill_time_s, details)
         if event is Event.ATTACH_FAILED:
             self._expect(Phase.ATTACHING)
             self.attach_failures += 1
@@ -220,12 +239,16 @@ class TaskSequence:
             self._finish_stopped(Phase.CANCELLED if self.fault[0] is Event.CANCEL else Phase.FAULTED,
                                  f'{self.fault[1]}; then {detail}: drill off and Z retraction not confirmed')
             return self.phase
-        self._fail_current_hole(event, detail, t_s, peak_clamp_force_n, drill_time_s)
+        self._fail_current_hole(event, detail, t_s, peak_clamp_force_n, drill_time_s, drill_came_on, details)
+        return self._safe_after(event, detail, t_s)
+
+    def _safe_after(self, event, detail, t_s):
         self.fault = (event, detail)
         self.message = f'{event.value}: {detail}'
-        return self._enter(Phase.SAFING, t_s)
+        self.phase = Phase.SAFING
+        return self.phase
 
-    def _phase_done(self, t_s, peak_clamp_force_n, drill_time_s):
+    def _phase_done(self, t_s, peak_clamp_force_n, drill_time_s, details=None):
         phase = self.phase
         if phase is Phase.HOMING:
             return self._enter(Phase.ATTACHING if self.placement_confirmed else Phase.AWAITING_PLACEMENT, t_s)
@@ -239,11 +262,13 @@ class TaskSequence:
             return self._enter(Phase.DRILLING, t_s)
         if phase is Phase.DRILLING:
             hole = self.current
-            self.results[hole.index] = HoleResult(hole.index, hole.hole_id, Outcome.DRILLED, '', self._hole_start_s,
-                                                  t_s, peak_clamp_force_n, drill_time_s)
-            if self.journal:
-                self.journal.hole_ended(hole.hole_id, Outcome.DRILLED.name, t_s, '', peak_clamp_force_n, drill_time_s)
+            self._record(HoleResult(hole.index, hole.hole_id, Outcome.DRILLED, '', self._hole_start_s, t_s,
+                                    peak_clamp_force_n, drill_time_s, details))
             self.consecutive_failures = 0
+            if not self._write('hole_ended', hole.hole_id, Outcome.DRILLED.name, t_s, '', peak_clamp_force_n,
+                               drill_time_s, True, details):
+                # Drilled, but not recorded: a later goal finds it started and not ended (UNCONFIRMED).
+                return self._journal_failed(t_s, 'the hole is drilled but its end is not journalled')
             return self._enter(Phase.RETRACTING, t_s)
         if phase is Phase.RETRACTING:
             return self._next_hole(t_s)
@@ -268,17 +293,44 @@ class TaskSequence:
             return self._enter(Phase.TERMINATING, t_s)
         return self._enter(Phase.POSITIONING, t_s)
 
+    def _record(self, result):
+        """Store a result of the drilling order (O(1) bookkeeping for the feedback)."""
+        self.results[result.index] = result
+        self._done_count += 1
+        self.last_finished = result
+
+    def _write(self, method, *args):
+        """Journal a record; False (and the job stops) when the write fails: disk full, read-only, I/O error."""
+        if not self.journal or self.journal_error is not None:
+            return self.journal_error is None
+        try:
+            getattr(self.journal, method)(*args)
+        except OSError as error:
+            self.journal_error = error
+            return False
+        return True
+
+    def _journal_failed(self, t_s, consequence):
+        """A journal write failed: fail the current hole (if not yet decided) and make the machine safe."""
+        error = self.journal_error
+        detail = f'journal write failed ({error.strerror or error}: {getattr(error, "filename", "") or ""}); {consequence}'
+        hole = self.current
+        if hole is not None and hole.index not in self.results:
+            self._record(HoleResult(hole.index, hole.hole_id, Outcome.FAILED, f'{Event.JOURNAL_ERROR.value}: {detail}',
+                                    self._hole_start_s, t_s))
+        return self._safe_after(Event.JOURNAL_ERROR, detail, t_s)
+
     def _enter(self, phase, t_s):
         hole = self.current
         if phase is Phase.POSITIONING:
             self._hole_start_s = t_s
             self._drill_started = False
-            if self.journal:
-                self.journal.hole_started(hole.hole_id, hole.index, hole.pose_m_rad, t_s)
+            if not self._write('hole_started', hole.hole_id, hole.index, hole.pose_m_rad, t_s):
+                return self._journal_failed(t_s, 'the hole was not started (no motion)')
         elif phase is Phase.DRILLING:
+            if not self._write('drill_started', hole.hole_id, t_s):
+                return self._journal_failed(t_s, 'the drill was not switched on')
             self._drill_started = True
-            if self.journal:
-                self.journal.drill_started(hole.hole_id, t_s)
         if phase is Phase.AWAITING_PLACEMENT:
             self.message = self.message or PLACEMENT_PROMPT
         elif phase is not Phase.SAFING:
@@ -286,18 +338,24 @@ class TaskSequence:
         self.phase = phase
         return phase
 
-    def _fail_current_hole(self, event, detail, t_s, peak_clamp_force_n, drill_time_s):
+    def _fail_current_hole(self, event, detail, t_s, peak_clamp_force_n, drill_time_s, drill_came_on=None,
+                           details=None):
         hole = self.current
         if hole is None or hole.index in self.results or self.phase not in HOLE_PHASES_IN_ORDER:
             return
         outcome = Outcome.FAILED
         reason = f'{event.value} during {self.phase.value}: {detail}'
-        if self._drill_started:
+        if not self._drill_started:
+            drill_came_on = False
+        elif drill_came_on is False:
+            reason += ' (the drill never came on: not drilled, it may be drilled again)'
+        else:
             reason += ' (drill had started: partly drilled, inspect the hole)'
-        self.results[hole.index] = HoleResult(hole.index, hole.hole_id, outcome, reason, self._hole_start_s, t_s,
-                                              peak_clamp_force_n, drill_time_s)
-        if self.journal:
-            self.journal.hole_ended(hole.hole_id, outcome.name, t_s, reason, peak_clamp_force_n, drill_time_s)
+        self._record(HoleResult(hole.index, hole.hole_id, outcome, reason, self._hole_start_s, t_s,
+                                peak_clamp_force_n, drill_time_s, details))
+        # A failed write here changes nothing more: the job stops for this fault anyway.
+        self._write('hole_ended', hole.hole_id, outcome.name, t_s, reason, peak_clamp_force_n, drill_time_s,
+                    drill_came_on, details)
         self.consecutive_failures += 1
 
     def _finish_stopped(self, phase, why):

@@ -12,6 +12,8 @@ Every goal is checked with batch IPK before anything moves. Faults and cancels f
 of :mod:`acme_sequencer.sequence`: drill off, Z retracted, the hole journalled, then the job stops
 or goes on. Wall-clock watchdogs catch a silent bridge, since sim time stops with it.
 """
+import hashlib
+import json
 import math
 import sys
 import threading
@@ -39,7 +41,7 @@ from .journal import HoleJournal
 from .planning import retract_d1_m
 from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
-from .settings import SequencerSettings
+from .settings import SequencerSettings, software_version
 from .validation import JobRequest, MachineLimits, check_request, validate_job
 
 __all__ = ['SequencerNode', 'main']
@@ -51,9 +53,11 @@ _FIRST_TRY_WALL_S = 1.0  # wall time a service has to answer before the request 
 class _Interrupt(RuntimeError):
     """A phase's action ended by something other than success (mapped to a sequence Event)."""
 
-    def __init__(self, event, detail):
+    def __init__(self, event, detail, drill_came_on=None):
         super().__init__(f'{event.value}: {detail}')
         self.event, self.detail = event, detail
+        #: False when the bridge refused to switch the drill on (the hole was not drilled).
+        self.drill_came_on = drill_came_on
 
 
 class _PlantView:
@@ -210,11 +214,42 @@ class SequencerNode(Node):
     # ---- the job -------------------------------------------------------------------------------
 
     def _run(self, goal_handle, goal):
+        journal = None
         try:
-            validated, journal = self._prepare(goal)
-        except (ValueError, _Interrupt) as error:
-            # The message names the hole's file and line, the field and the limit (or the defect).
-            return self._refuse(goal_handle, goal.job_id, str(error))
+            try:
+                journal = self._open_journal(goal)
+                validated = self._prepare(goal, journal)
+                journal.run_started(program=goal.program, program_hash=goal.program_hash, panel_id=goal.panel_id,
+                                    operator=goal.operator_name, software_version=software_version(),
+                                    config_hash=self._config_hash(), resume=goal.resume,
+                                    **validated.process.__dict__)
+            except (ValueError, OSError, _Interrupt) as error:
+                # The message names the hole's file and line, the field and the limit (or the defect).
+                reason = f'journal {error.filename or ""}: {error.strerror}' if isinstance(error, OSError) else str(error)
+                return self._refuse(goal_handle, goal.job_id, reason)
+            return self._run_validated(goal_handle, goal, validated, journal)
+        finally:
+            if journal is not None:
+                journal.release()
+
+    def _open_journal(self, goal):
+        """The goal's journal, locked for this node and checked against the goal (new job, or an explicit resume)."""
+        journal = HoleJournal(self.settings.journal_dir, goal.job_id)
+        journal.acquire(f'sequencer {self.get_fully_qualified_name()}')
+        try:
+            journal.check_goal(goal.resume)
+        except ValueError:
+            journal.release()
+            raise
+        return journal
+
+    def _config_hash(self):
+        """SHA-256 of the settings and limits a job runs with, for the journal and the run report."""
+        text = json.dumps({'settings': {k: str(v) for k, v in self.settings.as_parameters().items()},
+                           'limits': repr(self.limits)}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def _run_validated(self, goal_handle, goal, validated, journal):
         plan, process = validated.plan, validated.process
         sequence = TaskSequence(plan.holes, plan.order, plan.preset, journal, goal.placement_confirmed,
                                 self.settings.attach_attempts, self.settings.max_consecutive_failures)
@@ -237,14 +272,13 @@ class SequencerNode(Node):
                 self.get_logger().warning(f'{interrupt} during {phase.value}')
                 phase = sequence.handle(interrupt.event, self._now_s(), interrupt.detail,
                                         peak_clamp_force_n=self._plant.peak_clamp_force_n,
-                                        drill_time_s=job.drill_time_s_measured)
+                                        drill_time_s=job.drill_time_s_measured,
+                                        drill_came_on=interrupt.drill_came_on)
                 if phase is Phase.SAFING:
                     job.drilling_announced = False
                     self._publish_handshake(CellHandshake.FAULT, goal.job_id, sequence.message)
-        if journal:
-            journal.close()
         self._feedback(job)
-        return self._finish(job)
+        return self._finish(job, journal)
 
     def _refuse(self, goal_handle, job_id, why):
         """Abort a goal before any motion, saying why."""
@@ -254,17 +288,16 @@ class SequencerNode(Node):
         goal_handle.abort()
         return result
 
-    def _prepare(self, goal):
+    def _prepare(self, goal, journal):
         """Validate the goal (acme_sequencer.validation, with batch IPK) and read the journal.
 
-        Returns (ValidatedJob, HoleJournal); raises ValueError naming the hole's file, line and field.
+        Returns a ValidatedJob; raises ValueError naming the hole's file, line and field.
         """
         request = JobRequest(goal.clamp_force_threshold, goal.drill_time, goal.retract, goal.skip_unreachable,
                              goal.allow_large)
         check_request(request, self.settings, self.limits)  # before asking the kinematics node anything
         if not goal.holes:
             raise ValueError('expected at least one hole in the goal, got none')
-        journal = HoleJournal(self.settings.journal_dir, goal.job_id)
         response = self._call('kinematics/ipk_batch', BatchInverseKinematics.Request(
             poses=[hole.pose for hole in goal.holes]))
         q = np.array([_joint_vector_or_nan(js) for js in response.joint_states]).reshape(-1, 5)
@@ -274,7 +307,7 @@ class SequencerNode(Node):
                  for i, hole in enumerate(goal.holes)]
         validated = validate_job(holes, request, self.settings, self.limits, journal.resume_decisions,
                                  reach=lambda _: (q, response.reachability))
-        return validated, journal
+        return validated
 
     def _wait_for_bridge(self):
         """True once the bridge's joint states arrive (wall-clock service timeout)."""
@@ -396,7 +429,7 @@ class SequencerNode(Node):
     def _drill(self, job):
         reply = self._call('drill', SetBool.Request(data=True), check=False)
         if not reply.success:
-            raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}')
+            raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}', drill_came_on=False)
         on_s = self._now_s()  # after the answer: the solenoid is on for at least the drill time
         try:
             if self.settings.drill_end == 'time':
@@ -427,7 +460,7 @@ class SequencerNode(Node):
         finally:
             job.safing = False
 
-    def _finish(self, job):
+    def _finish(self, job, journal):
         result = DrillSequence.Result()
         sequence = job.sequence
         results = sequence.ordered_results()
@@ -436,6 +469,11 @@ class SequencerNode(Node):
         result.drilled, result.failed = count[Outcome.DRILLED], count[Outcome.FAILED]
         result.skipped, result.unconfirmed = count[Outcome.SKIPPED], count[Outcome.UNCONFIRMED]
         result.success = sequence.phase is Phase.DONE and not result.failed and not result.unconfirmed
+        try:
+            journal.job_ended(sequence.phase.value, result.success, drilled=result.drilled, failed=result.failed,
+                              skipped=result.skipped, unconfirmed=result.unconfirmed)
+        except OSError as error:
+            self.get_logger().error(f'job {job.job_id!r}: its end could not be journalled ({error}); the holes are')
         summary = (f'{result.drilled} drilled, {result.failed} failed, {result.skipped} skipped, '
                    f'{result.unconfirmed} unconfirmed')
         if sequence.phase is Phase.DONE:
@@ -643,9 +681,8 @@ class SequencerNode(Node):
         if sequence.phase not in TERMINAL_PHASES:
             feedback.remaining_estimate = job.plan.estimate.remaining_s(sequence.done_count)
         feedback.message = sequence.message
-        finished = [r for r in sequence.results.values() if r.index in set(sequence.order)]
-        if finished:
-            feedback.last_result = self._hole_msg(max(finished, key=lambda r: r.end_s if r.end_s == r.end_s else -1))
+        if sequence.last_finished is not None:  # O(1): no scan of the holes per message
+            feedback.last_result = self._hole_msg(sequence.last_finished)
         job.goal_handle.publish_feedback(feedback)
 
     def _hole_msg(self, result):

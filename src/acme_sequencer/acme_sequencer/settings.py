@@ -13,12 +13,21 @@ import yaml
 
 from .planning import ActuatorSpeeds, CycleParams
 
-__all__ = ['RETRACT_MODES', 'SequencerSettings', 'load_settings', 'default_journal_dir']
+__all__ = ['RETRACT_MODES', 'SequencerSettings', 'load_settings', 'default_journal_dir', 'software_version']
 
 _DRILL_END_MODES = ('time', 'feed_sensor')
 #: Retract heights between holes: ``clearance`` (clearance_m above the panel), ``safe``
 #: (safe_clearance_m above it: stringers, fixtures), ``home`` (Z fully retracted).
 RETRACT_MODES = ('clearance', 'safe', 'home')
+
+
+def software_version():
+    """The installed acme_sequencer version, for the journal and the run report."""
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version('acme_sequencer')
+    except PackageNotFoundError:
+        return 'unknown'
 
 
 def default_journal_dir():
