@@ -16,7 +16,7 @@ avc:
       spin_fraction: 0.6          # of each period spent spinning to the deadline (sleeps before); at most
                                   # 0.8: a SCHED_FIFO task busy > 95 % of a second is throttled for 50 ms
       stall_periods: 50           # no period for this long: amplifier off, loop killed, fault latched
-                                  # (this VM preempts the loop for up to ~10 ms; PREEMPT_RT + isolated core: 5)
+                                  # (this VM stops the loop for up to ~20 ms; PREEMPT_RT + isolated core: 5)
       start_timeout_s: 60.0       # the loop process must run this long after the node starts
     sim_load_case: drilling       # sim mode load while engaged: drilling | sine | step | none
     sim_real_time_factor: 0.0     # sim pacing: 0 = as fast as possible, 1 = real time

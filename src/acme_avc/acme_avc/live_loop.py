@@ -9,7 +9,8 @@ amplifier enable. The loop process (:func:`run_loop_process`) makes itself real 
 (:func:`acme_avc.realtime.make_realtime`: pinned core, SCHED_FIFO, locked memory, frozen gc) and
 runs :meth:`ControlLoop.run_live <acme_avc.loop.ControlLoop.run_live>`.
 
-Fail safe: a watchdog thread in the node checks the heartbeat and the process. A loop that died
+Fail safe: a watchdog thread in the node (SCHED_FIFO, off the loop's core) checks the heartbeat
+and the process. A loop that died
 (any exit while it should run) or stalled (no period for ``live.stall_periods`` periods) gets the
 amplifier disabled, is killed, and its fault latched (``loop_died`` / ``loop_stalled``, shown as
 the supervisor reason); it restarts only on request (:meth:`LiveLoop.restart`, the node's
@@ -34,7 +35,7 @@ import numpy as np
 
 from .closed_loop import DamperPlant
 from .loop import LoopSnapshot, build_sim_loop
-from .realtime import make_realtime
+from .realtime import default_cpu, make_realtime
 from .settings import AvcSettings, build_controllers, build_plant
 from .shm_ring import Ring, ring_bytes
 
@@ -291,6 +292,8 @@ class LiveLoop:
              '--capacity', str(self._capacity), '--settings', settings_json])
         self._closing = threading.Event()
         self._last_start_ns = None
+        # The watchdog thread must get the interpreter back within a millisecond of waking.
+        sys.setswitchinterval(min(sys.getswitchinterval(), 1e-3))
         self._watchdog = threading.Thread(target=self._watch, args=(self._process, self.channel, self._closing),
                                           name='avc_loop_watchdog', daemon=True)
         self._watchdog.start()
@@ -319,8 +322,20 @@ class LiveLoop:
         return bool(self.channel.words[_W_AMPLIFIER])
 
     def _watch(self, process, channel, closing):
-        """Watchdog: latch a fault when the loop dies or stalls (see the module docstring)."""
+        """Watchdog: latch a fault when the loop dies or stalls (see the module docstring).
+
+        An ordinary thread of a loaded process wakes tens of ms late and misses a stall that ended
+        before it ran, so the watchdog takes SCHED_FIFO one below the loop, on the other cores
+        (where allowed; the node's executor threads stay as they are).
+        """
         values = self._settings.values
+        if values['live.priority'] > 0:
+            loop_cpu = default_cpu() if values['live.cpu'] < 0 else values['live.cpu']
+            try:
+                os.sched_setaffinity(0, (os.sched_getaffinity(0) - {loop_cpu}) or os.sched_getaffinity(0))
+                os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(max(1, values['live.priority'] - 1)))
+            except OSError:
+                pass  # the loop's own report already warns that real time is refused
         stall_ns = int(values['live.stall_periods'] * self._dt_ns)
         start_deadline = time.monotonic_ns() + int(values['live.start_timeout_s'] * 1e9)
         tick_s = min(1e-3, 0.5 * stall_ns * 1e-9)
