@@ -64,6 +64,19 @@ def test_drilling_spectrum_has_the_spindle_tone_and_harmonics(drilling):
     assert floor > 0.0                                            # broadband content
 
 
+def test_held_out_drilling_has_harmonics_the_feedforward_does_not_cancel():
+    from acme_avc.cases import held_out_drilling
+
+    case = held_out_drilling()[0]
+    t = np.arange(int(14.0 * FS_HZ)) / FS_HZ
+    cutting = case.load(t)[t >= 9.0, 0]
+    spectrum = np.abs(np.fft.rfft(cutting * np.hanning(len(cutting))))
+    freqs = np.fft.rfftfreq(len(cutting), 1.0 / FS_HZ)
+    floor = np.median(spectrum[(freqs > 20.0) & (freqs < 400.0)])
+    assert case.spindle_hz != pytest.approx(70.18, abs=1.0)
+    assert spectrum[np.abs(freqs - 4 * case.spindle_hz) < 3.0].max() > 3 * floor  # smeared by the 2 % wander
+
+
 @pytest.mark.parametrize('t, match', [
     (np.array([[0.0, 1.0]]), 'time vector t: 1-D'),
     (np.array([0.0, 1e-3, 3e-3]), 'uniformly spaced'),

@@ -6,7 +6,7 @@ import pytest
 from acme_avc.actuator import H2W_NCM01_19_050_2I as RATING, VcaLimits
 from acme_avc.cases import LoadCase
 from acme_avc.settings import AvcSettings, build_plant
-from acme_avc.tonal_bound import steady_tone_bound, window_bound
+from acme_avc.tonal_bound import coil_heating_bound, steady_tone_bound, window_bound
 from acme_avc.tuning import prepare_cases
 
 
@@ -32,3 +32,11 @@ def test_window_bound_is_below_full_cancellation_and_spends_the_thermal_budget()
     steady = steady_tone_bound(45.0, 70.18, RATING, settings.limits).reduction
     assert bound.force_rms_n == pytest.approx(22.3, rel=2e-3)
     assert steady - 0.03 < bound.reduction < steady + 0.03
+
+
+def test_coil_heating_bound_allows_more_for_a_short_hole_and_the_rating_for_ever():
+    limits = VcaLimits()
+    steady = steady_tone_bound(45.0, 70.18, RATING, limits)
+    assert coil_heating_bound(45.0, 70.18, RATING, limits, 3.0).reduction == 1.0  # a cold coil cancels it
+    assert steady.reduction < coil_heating_bound(45.0, 70.18, RATING, limits, 60.0).reduction < 1.0
+    assert coil_heating_bound(45.0, 70.18, RATING, limits, 1e4).reduction == pytest.approx(steady.reduction)

@@ -83,6 +83,7 @@ class AvcNode(Node):
     def _build_controller(self, settings):
         """The configured controller; every kind's gains are checked, so none in the file is unstable."""
         kind = settings.values['controller']
+        build_controllers(settings, self._plant, schedule=False)  # every kind's gains; the schedule for one
         return build_controllers(settings, self._plant, kinds=(kind,))[kind]
 
     # -- callbacks ----------------------------------------------------------------------------------

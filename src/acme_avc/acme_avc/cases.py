@@ -22,7 +22,8 @@ import numpy as np
 
 from .structure import loads
 
-__all__ = ['LoadCase', 'thesis_cases', 'window_rms', 'reduction', 'METRIC_WINDOW_S', 'THESIS_REDUCTIONS']
+__all__ = ['LoadCase', 'thesis_cases', 'held_out_drilling', 'window_rms', 'reduction', 'METRIC_WINDOW_S',
+           'THESIS_REDUCTIONS']
 
 METRIC_WINDOW_S = 3.0
 #: Reductions the thesis reports (5.4), by case name.
@@ -44,6 +45,9 @@ class LoadCase:
     spindle_hz : float or None
         Spindle frequency of the case (what a drill-speed signal would report), Hz.
     seed : int
+    drilling_options : tuple of (name, value)
+        Further arguments of :func:`~acme_avc.structure.loads.synthetic_drilling` (other harmonics,
+        more cutting noise: profiles the controllers were not tuned on).
     """
 
     name: str
@@ -52,6 +56,7 @@ class LoadCase:
     duration_s: float
     spindle_hz: float = None
     seed: int = 0
+    drilling_options: tuple = ()
 
     def time(self, dt_s):
         """Sample times from 0 to duration_s, s."""
@@ -66,7 +71,8 @@ class LoadCase:
             forces[t < self.onset_s] = 0.0
             return forces
         if self.name == 'drilling':
-            return loads.synthetic_drilling(t, seed=self.seed, spindle_hz=self.spindle_hz, engage_s=self.onset_s)
+            return loads.synthetic_drilling(t, seed=self.seed, spindle_hz=self.spindle_hz, engage_s=self.onset_s,
+                                            **dict(self.drilling_options))
         raise ValueError(f"case name 'step', 'sine' or 'drilling' expected, got {self.name!r}")
 
 
@@ -84,6 +90,15 @@ def thesis_cases(spindle_hz=loads.SPINDLE_MEASURED_HZ, seed=0):
             LoadCase('sine', f'45 N sine at {spindle_hz:.2f} Hz', 0.5, 0.5 + METRIC_WINDOW_S, spindle_hz),
             LoadCase('drilling', 'synthetic drilling profile (SYNTHETIC)', 8.0, 8.0 + METRIC_WINDOW_S,
                      spindle_hz, seed)]
+
+
+def held_out_drilling(spindle_hz=loads.SPINDLE_MEASURED_HZ):
+    """Drilling profiles no controller was tuned on: other seeds and speeds, harmonics up to the 5th
+    (a bit with two lips and chatter, not the feedforward's 1-3), twice the broadband cutting noise."""
+    richer = (('harmonics', ((1, 1.0), (2, 0.45), (3, 0.25), (4, 0.15), (5, 0.1))), ('noise_fraction', 0.5),
+              ('spindle_wander', 0.02))
+    return [LoadCase('drilling', f'held-out drilling {i + 1} at {f:.1f} Hz (SYNTHETIC)', 8.0, 8.0 + METRIC_WINDOW_S, f,
+                     seed, richer) for i, (f, seed) in enumerate(((spindle_hz * 0.9, 11), (spindle_hz * 1.12, 12)))]
 
 
 def window_rms(t_s, values, onset_s):

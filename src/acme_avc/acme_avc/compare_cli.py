@@ -27,6 +27,7 @@ from .comparison import (ROBUST_GRID, frequency_sweep, run_cases, run_one, sweep
 from .controllers import ThesisController
 from .plant_set import DESIGN_SET, plant_set
 from .settings import build_controllers, build_plant, load_settings
+from .tonal_bound import coil_heating_bound
 from .tuning import prepare_cases
 
 _DEFAULT_CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config', 'avc.yaml')
@@ -177,6 +178,10 @@ def main(argv=None):
     print(f'\ntonal bound (sine at {runs[1].case.spindle_hz:.2f} Hz): window {100 * window.reduction:.1f} %, '
           f'steady state {100 * steady.reduction:.1f} % (binding: {steady.binding}, coil '
           f'{steady.force_amplitude_n:.1f} N amplitude, stroke {1e3 * steady.stroke_amplitude_m:.2f} mm)')
+    heating = {t: coil_heating_bound(45.0, runs[1].case.spindle_hz, plant.rating, limits, t) for t in (3.0, 16.0, 60.0)}
+    print('  under the coil\'s thermal model instead (I^2 t, 30 s time constant, from cold), held for '
+          + ', '.join(f'{t:.0f} s: {100 * b.reduction:.1f} % ({b.binding})' for t, b in heating.items())
+          + '; for ever: the steady figure')
     if not window.within_peak_and_stroke:
         print(f'  (the window optimum needs {1e3 * window.max_stroke_m:.2f} mm of stroke and {window.peak_force_n:.1f} N '
               f'peak: beyond a limit, so the window bound is an upper bound that may be loose)')
@@ -214,6 +219,7 @@ def main(argv=None):
         'thesis_pct': {k: 100 * v for k, v in THESIS_REDUCTIONS.items()},
         'tone_bound_window_pct': round(100 * window.reduction, 2),
         'tone_bound_steady_pct': round(100 * steady.reduction, 2),
+        'tone_bound_coil_heating_pct': {f'{t:.0f}s': round(100 * b.reduction, 2) for t, b in heating.items()},
         'tone_bound_window_within_limits': window.within_peak_and_stroke,
         'gap_to_bound_pct': {n: round(100 * g, 2) for n, g in gaps.items()},
         'within_limits': {run.case.name: {n: outcomes[run.case.name][n].within_limits(limits) for n in names}

@@ -13,7 +13,6 @@ import numpy as np
 from .cases import LoadCase, reduction, thesis_cases
 from .closed_loop import simulate
 from .controllers import ThesisController, VelocityFeedbackController
-from .settings import build_controllers
 from .tonal_bound import steady_tone_bound, window_bound
 from .tuning import DESIGN_MARGINS, LinearScore, grid_search, prepare_cases, score_linear, sliding_rms
 

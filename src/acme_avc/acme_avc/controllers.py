@@ -361,7 +361,7 @@ class ToneCanceller:
                 keep = 1.0 - self._fade
                 for i in range(len(weights)):
                     weights[i] *= keep
-            elif abs(estimate - self.frequency_hz) > 1e-3 or not math.isfinite(self.frequency_hz):
+            elif not abs(estimate - self.frequency_hz) < 0.01:  # re-tune for 10 mHz (NaN: first lock)
                 self.frequency_hz = estimate
                 self._apply_frequency()
         keep = 1.0 - self.leak

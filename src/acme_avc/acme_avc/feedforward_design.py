@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
+import scipy.linalg
 
 from .closed_loop import linear_loop
 
@@ -137,7 +138,7 @@ def phase_errors_deg(model, paths, frequency_hz):
     return max(abs(math.degrees(np.angle(path(frequency_hz) / reference))) for path in paths)
 
 
-def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(40.0, 115.0), step_hz=0.5,
+def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(45.0, 110.0), step_hz=1.0,
                     max_phase_error_deg=60.0, slowest_pole_s=2.0, halvings=4):
     """The gain schedule of ``canceller`` over a set of plants (see the module docstring).
 
@@ -171,7 +172,7 @@ def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(40.0,
         rotors, gains = canceller.linear_gains(frequency, scale_vector)
         ss = parallel(fb_ss, tone_state_space(rotors, gains, canceller.leak))
         for plant, limit in zip(plants, floor):
-            radius = np.max(np.abs(np.linalg.eigvals(linear_loop(plant, ss, latency_samples).A)))
+            radius = np.max(np.abs(scipy.linalg.eigvals(linear_loop(plant, ss, latency_samples).A, check_finite=False)))
             if radius > limit + 1e-9:
                 return False
         return True

@@ -82,8 +82,8 @@ def plant_variants():
 
 
 #: Names of the variants the controllers are designed against (the rest only judge them).
-DESIGN_SET = ('nominal', 'stiffness -10 %', 'stiffness +10 %', 'damping x0.5', 'damping x3', 'casing -20 %',
-              'casing +20 %', 'soft, light damping, heavy casing')
+DESIGN_SET = ('nominal', 'stiffness -10 %', 'stiffness +10 %', 'damping x0.5', 'damping x3',
+              'soft, light damping, heavy casing')
 
 
 def plant_set(dt_s, names=None):

@@ -265,12 +265,13 @@ def design_plants(settings, plant):
     return [plant] + _DESIGN_PLANTS[key][1:]
 
 
-def build_controllers(settings, plant, kinds=CONTROLLER_KINDS, plants=None):
+def build_controllers(settings, plant, kinds=CONTROLLER_KINDS, plants=None, schedule=True):
     """Each requested controller kind from the settings, each checked for stability on ``plant``.
 
     A feedforward gets the secondary path of ``plant`` closed with its feedback, the spindle
     tracker (unless the frequency is told) and a gain schedule designed over ``plants`` (default
-    :func:`design_plants`).
+    :func:`design_plants`); without ``schedule`` (a check of the settings only) it runs at full
+    gain.
 
     Raises
     ------
@@ -289,9 +290,11 @@ def build_controllers(settings, plant, kinds=CONTROLLER_KINDS, plants=None):
             path = secondary_path(plant, feedback, latency)
             controller = build_controller(kind, gains, settings.dt_s, path, told, settings.tracker(),
                                           settings.limits.stroke_m, settings.limits.thermal_window_s)
-            controller.feedforward.schedule = design_schedule(
-                controller.feedforward, controller.feedback, plants or design_plants(settings, plant), latency)
-            controller.reset()
+            if schedule:
+                controller.feedforward.schedule = design_schedule(
+                    controller.feedforward, controller.feedback, plants or design_plants(settings, plant), latency,
+                    band_hz=tuple(settings.values['spindle.band_hz']))
+                controller.reset()
         else:
             controller = build_controller(kind, gains, settings.dt_s)
         check_stability(plant, controller, latency)

@@ -6,11 +6,13 @@ vanish from the tracker's view) and estimates the spindle frequency in two stage
 
 - **acquisition**: every ``hop_s`` the spectrum of the last ``window_s`` (Hann window, zero-padded,
   peak interpolated on the log magnitude) is searched over ``band_hz``; a peak standing
-  ``lock_ratio`` above the median level from half the band's low end to four times its high end
-  locks the tracker. If a peak at a half or a third of
+  ``lock_ratio`` above the median level from half the band's low end to four times its high end,
+  in three spectra in a row at the same frequency without fading (a tone holds its level; a mode
+  struck by a step rings down), locks the tracker. If a peak at a half or a third of
   the strongest also stands out, that is the fundamental (the structure's resonances lift the 2nd
-  and 3rd harmonics in the acceleration above the 1st). While locked the same spectrum watches for
-  a jump: a stronger peak more than ``jump_hz`` away, twice in a row, re-locks there.
+  and 3rd harmonics in the acceleration above the 1st). While locked the same spectrum, taken
+  every fifth hop, watches for a jump: a stronger peak more than ``jump_hz`` away, twice in a row,
+  re-locks there.
 - **tracking**: a frequency-locked loop. The signal is demodulated by an oscillator at the estimate,
   low-passed (two poles at ``demod_hz``), and every ``fll_every_s`` the rotation of the demodulated
   phasor over the last ``fll_baseline`` intervals (the frequency error) corrects the estimate by
@@ -61,7 +63,7 @@ class SpindleTracker:
         self.band_hz = (low, high)
         self._n = max(16, int(round(window_s / self.dt_s)))
         self._hop = max(1, int(round(hop_s / self.dt_s)))
-        self._nfft = 1 << int(math.ceil(math.log2(max(self._n * 4, 2.0 / (self.dt_s * 0.5)))))
+        self._nfft = 1 << int(math.ceil(math.log2(self._n * 3)))  # zero-padded ~3x, short enough for a 200 us period
         self._taper = np.hanning(self._n)
         freqs = np.fft.rfftfreq(self._nfft, self.dt_s)
         self._bins = np.flatnonzero((freqs >= low) & (freqs <= high))
@@ -88,6 +90,7 @@ class SpindleTracker:
         self.frequency_hz = math.nan
         self.locked = False
         self._jump_votes = 0
+        self._candidate, self._confirmations = None, 0
         self._oscillator = 1.0 + 0j
         self._rotor = 1.0 + 0j
         self._z1 = self._z2 = 0j
@@ -120,6 +123,7 @@ class SpindleTracker:
         k = self._bins[int(np.argmax(band))]
         frequency, peak = self._peak(magnitude, k, 1)
         if peak < self.lock_ratio * floor:
+            self._candidate, self._confirmations = None, 0
             return
         for divisor in (3, 2):
             candidate = frequency / divisor
@@ -130,8 +134,15 @@ class SpindleTracker:
                 frequency, peak = sub_frequency, sub_peak
                 break
         if not self.locked:
-            self._lock(frequency)
-            self._jump_votes = 0
+            # A tone holds its level; a struck mode rings down: lock only on a peak that stayed put
+            # and did not fade over the last spectra.
+            previous = self._candidate
+            steady = previous is not None and abs(frequency - previous[0]) < 1.0 and peak >= 0.9 * previous[1]
+            self._confirmations = self._confirmations + 1 if steady else 0
+            self._candidate = (frequency, peak)
+            if self._confirmations >= 2:
+                self._lock(frequency)
+                self._jump_votes = 0
             return
         if abs(frequency - self.frequency_hz) > self.jump_hz:
             here = self._peak(magnitude, self.frequency_hz / self._df, 1)[1]
@@ -166,7 +177,8 @@ class SpindleTracker:
         if self._filled < self._n:
             self._filled += 1
         self._since_hop += 1
-        if self._since_hop >= self._hop and self._filled == self._n:
+        # Locked, the spectrum only watches for a jump: one in five hops is enough.
+        if self._since_hop >= (5 * self._hop if self.locked else self._hop) and self._filled == self._n:
             self._since_hop = 0
             self._acquire()
         if self.locked:
@@ -211,5 +223,6 @@ class SpindleTracker:
             if self._quiet >= self._unlock_samples:
                 self.locked = False
                 self.frequency_hz = math.nan
+                self._candidate, self._confirmations = None, 0
         else:
             self._quiet = 0

@@ -8,6 +8,12 @@ Two figures, both for the 45 N sine at the spindle frequency:
   ``|F_load| - R_max``, where ``R_max`` is the largest reaction amplitude the damper can put on
   the nose: the smallest of the thermal bound (a sustained sine of RMS ``continuous_force_n``),
   the peak bound and the stroke bound, each turned into a reaction by the moving mass's dynamics.
+- :func:`coil_heating_bound`: the steady bound under the coil's own thermal model instead of the
+  1-s RMS limit: heating as a first-order I^2 t, ``dT/dt = (F^2 / F_cont^2 - T) / tau`` with the
+  limit at T = 1, from a cold coil. A force of RMS ``F`` held for ``t_s`` heats it to
+  ``(F / F_cont)^2 (1 - exp(-t/tau))``, so over a drilling of ``t_s`` the coil may carry
+  ``F_cont / sqrt(1 - exp(-t_s / tau))`` RMS (the peak rating caps it); held for ever, the
+  continuous rating again.
 - :func:`window_bound`: the same question over the metric window, switch-on transient included
   (a feedback controller also damps the ringing the switch-on starts, so the steady figure is not
   an upper bound on the window metric). It solves the non-causal optimum
@@ -16,7 +22,7 @@ Two figures, both for the 45 N sine at the spindle frequency:
   tiled by thermal windows), so it bounds every causal controller that keeps the limit. Peak and
   stroke are checked on the optimum and reported.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
 import numpy as np
@@ -26,7 +32,7 @@ import scipy.sparse.linalg
 from .cases import METRIC_WINDOW_S, reduction
 from .closed_loop import linear_response
 
-__all__ = ['ToneBound', 'WindowBound', 'steady_tone_bound', 'window_bound']
+__all__ = ['ToneBound', 'WindowBound', 'steady_tone_bound', 'window_bound', 'coil_heating_bound']
 
 
 @dataclass(frozen=True)
@@ -75,6 +81,21 @@ def steady_tone_bound(load_amplitude_n, frequency_hz, rating, limits):
     if reaction >= load_amplitude_n:
         force, reaction, binding = load_amplitude_n / gain, load_amplitude_n, 'none'
     return ToneBound(reaction / load_amplitude_n, binding, reaction, force, force * stroke_per_force)
+
+
+def coil_heating_bound(load_amplitude_n, frequency_hz, rating, limits, duration_s, time_constant_s=30.0):
+    """Steady-tone bound when the coil may heat, from cold, for ``duration_s`` (see the module docstring).
+
+    Parameters
+    ----------
+    duration_s : float
+        How long the tone is held (a hole's drilling time), s.
+    time_constant_s : float
+        Thermal time constant of the coil (tens of seconds for a coil of this size; 30 s assumed).
+    """
+    allowed = limits.continuous_force_n / math.sqrt(-math.expm1(-duration_s / time_constant_s))
+    allowed = min(allowed, limits.peak_force_n / math.sqrt(2.0))
+    return steady_tone_bound(load_amplitude_n, frequency_hz, rating, replace(limits, continuous_force_n=allowed))
 
 
 @dataclass(frozen=True)

@@ -82,7 +82,7 @@ def spindle_sine(t, amplitude_n=45.0, frequency_hz=SPINDLE_MEASURED_HZ, phase_ra
 
 def synthetic_drilling(t, seed=0, spindle_hz=SPINDLE_MEASURED_HZ, drill_start_s=4.0, engage_s=8.0,
                        drilling_s=16.0, x_peak_n=45.0, clamp_n=CLAMP_FORCE_N, thrust_n=60.0,
-                       spindle_wander=0.005):
+                       spindle_wander=0.005, harmonics=((1, 1.0), (2, 0.3), (3, 0.15)), noise_fraction=0.25):
     """SYNTHETIC drilling forces shaped like the measured record of 4.4.2 (Figures 4-27 and 5-2).
 
     Phases: clamped and idle until ``drill_start_s``; the spindle runs free (unbalance only, a fifth
@@ -106,6 +106,10 @@ def synthetic_drilling(t, seed=0, spindle_hz=SPINDLE_MEASURED_HZ, drill_start_s=
         Largest |Fx|, the clamp offset on Fz and the thrust added to it while cutting, N.
     spindle_wander : float
         Relative standard deviation of the slow spindle-speed wander.
+    harmonics : sequence of (order, amplitude)
+        The spindle tone's harmonics and their amplitudes relative to each other.
+    noise_fraction : float
+        Amplitude of the broadband cutting noise (its standard deviation) relative to the fundamental's.
 
     Returns
     -------
@@ -144,10 +148,10 @@ def synthetic_drilling(t, seed=0, spindle_hz=SPINDLE_MEASURED_HZ, drill_start_s=
 
     def rotating(lag_rad):
         # The spindle tone and its 2nd and 3rd harmonics.
-        return sum(a * np.cos(k * (phase - lag_rad)) for k, a in ((1, 1.0), (2, 0.3), (3, 0.15)))
+        return sum(a * np.cos(k * (phase - lag_rad)) for k, a in harmonics)
 
-    fx = envelope * rotating(0.0) + cutting * 0.25 * noise[:, 0]
-    fy = 0.8 * (envelope * rotating(math.pi / 2) + cutting * 0.25 * noise[:, 1])
+    fx = envelope * rotating(0.0) + cutting * noise_fraction * noise[:, 0]
+    fy = 0.8 * (envelope * rotating(math.pi / 2) + cutting * noise_fraction * noise[:, 1])
     scale = x_peak_n / max(np.max(np.abs(fx)), 1e-12)
     forces = np.empty((len(t), 3))
     forces[:, 0] = scale * fx

@@ -1,0 +1,101 @@
+"""Benchmark: do the AVC figures hold beyond the nominal plant and the nominal sensor?
+
+Every controller is designed on the nominal model (the feedforward's schedule over the design set)
+and then run, unchanged and told nothing, on:
+
+1. every plant of the set (acme_avc.plant_set: workspace corners, tilts, stiffness +-10 %, the
+   Appendix C stiffnesses, damping x0.5 / x3, casing +-20 %, a worst combination): the three cases,
+   each controller's nominal and worst reduction, and whether it stayed within the limits;
+2. the nominal plant with accelerometer offsets of +-0.5 m/s^2 (drifting 0.02 m/s^2 per s) and
+   gravity along the damper axis from 10 deg of tilt (+-1.70 m/s^2);
+3. drilling profiles not used in tuning (other speeds, harmonics up to the 5th, twice the cutting
+   noise).
+
+Prints the tables and ends with ONE JSON line.
+
+    .venv/bin/python benchmarks/bench_avc_robustness.py [--no-drilling]
+"""
+import argparse
+from dataclasses import replace
+import json
+import time
+
+from acme_avc.actuator import damper_gravity_m_s2
+from acme_avc.cases import held_out_drilling, reduction, thesis_cases
+from acme_avc.closed_loop import simulate
+from acme_avc.comparison import run_one
+from acme_avc.plant_set import plant_set
+from acme_avc.settings import AvcSettings, build_controllers, build_plant
+from acme_avc.tuning import prepare_cases
+
+KINDS = ('thesis_pp', 'thesis_pp_tone_ff', 'velocity_fb_tone_ff')
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--no-drilling', action='store_true', help='step and sine only on the plant set (faster)')
+    args = parser.parse_args()
+    started = time.perf_counter()
+    settings = AvcSettings.from_flat()
+    nominal = build_plant(settings)
+    controllers = build_controllers(settings, nominal, kinds=KINDS)
+    cases = [c for c in thesis_cases() if not (args.no_drilling and c.name == 'drilling')]
+    figures = {'plant_set': {}, 'dc_path': {}, 'held_out_drilling': {}}
+
+    print('1. plant set: reduction % per case (* = a limit broken); controllers designed on the nominal model')
+    print(f'{"plant":<36}' + ''.join(f'{k[:10] + "/" + c.name[:5]:>18}' for k in KINDS for c in cases))
+    table = figures['plant_set']
+    for name, plant in plant_set(settings.dt_s):
+        runs = prepare_cases(plant, cases)
+        row = {}
+        for kind in KINDS:
+            for run in runs:
+                outcome = run_one(plant, controllers[kind], run, settings)
+                row[f'{kind}/{run.case.name}'] = (round(100 * outcome.reduction, 1), outcome.within_limits(settings.limits))
+        table[name] = row
+        print(f'{name:<36}' + ''.join(f'{v:>17.1f}{" " if ok else "*"}' for v, ok in row.values()), flush=True)
+    summary = {}
+    for key in next(iter(table.values())):
+        values = [row[key] for row in table.values()]
+        worst_name = min(table, key=lambda n: table[n][key][0])
+        summary[key] = {'nominal': table['nominal'][key][0], 'worst': table[worst_name][key][0],
+                        'worst_plant': worst_name, 'all_within_limits': all(ok for _, ok in values)}
+    figures['plant_set_summary'] = summary
+    print('\nnominal / worst over the set (all within the limits?)')
+    for key, s in summary.items():
+        print(f'  {key:<34} {s["nominal"]:6.1f} / {s["worst"]:6.1f} %  ({s["worst_plant"]}; '
+              f'{"within the limits everywhere" if s["all_within_limits"] else "A LIMIT BROKEN somewhere"})')
+
+    tilt_q = [0.076, 0.0275, 0.2395, 0.1745329, 0.0]
+    gravity = damper_gravity_m_s2(tilt_q)
+    print(f'\n2. DC path, nominal plant: accelerometer offset (drift 0.02 m/s^2/s) and gravity along the axis '
+          f'(10 deg tilt: {gravity:.2f} m/s^2); reduction % and largest stroke mm')
+    runs = prepare_cases(nominal, thesis_cases())
+    for offset, g in ((0.0, 0.0), (0.5, gravity), (-0.5, -gravity), (0.5, -gravity), (-0.5, gravity)):
+        sensors = replace(settings.sensors, accel_offset_m_s2=offset, accel_drift_m_s2_per_s=0.02 if offset else 0.0)
+        cells = {}
+        for kind in ('thesis_pp', 'velocity_fb_tone_ff'):
+            for run in runs:
+                result = simulate(nominal, controllers[kind], run.load_n, settings.limits, sensors, gravity_axis_m_s2=g)
+                red = reduction(run.t_s, result.accel_x_m_s2, run.accel_uncontrolled_m_s2, run.case.onset_s)
+                cells[f'{kind}/{run.case.name}'] = (round(100 * red, 1), round(1e3 * abs(result.stroke_m).max(), 2),
+                                                     not result.at_stop.any())
+        figures['dc_path'][f'offset {offset:+.1f}, gravity {g:+.2f}'] = cells
+        print(f'  offset {offset:+.1f} m/s^2, gravity {g:+.2f} m/s^2: ' + ', '.join(
+            f'{k} {r:.1f} % ({s:.2f} mm{"" if ok else ", ON THE STOPS"})' for k, (r, s, ok) in cells.items()), flush=True)
+
+    print('\n3. drilling profiles not used in tuning (harmonics 1-5, twice the cutting noise, other speeds)')
+    for case in held_out_drilling():
+        run = prepare_cases(nominal, [case])[0]
+        cells = {kind: run_one(nominal, controllers[kind], run, settings) for kind in KINDS}
+        figures['held_out_drilling'][case.title] = {k: (round(100 * o.reduction, 1), o.within_limits(settings.limits))
+                                                    for k, o in cells.items()}
+        print(f'  {case.title}: ' + ', '.join(f'{k} {100 * o.reduction:.1f} %{"" if o.within_limits(settings.limits) else "*"}'
+                                            for k, o in cells.items()), flush=True)
+    figures['wall_s'] = round(time.perf_counter() - started, 1)
+    print(f'({figures["wall_s"]} s)')
+    print(json.dumps(figures))
+
+
+if __name__ == '__main__':
+    main()
