@@ -204,11 +204,14 @@ def _run(channel, settings):
     # keeps SCHED_OTHER and every core, and the loop swaps the result in at a period boundary.
     requests = queue.SimpleQueue()
 
+    current = [settings]
+
     def builder():
         while True:
-            new_settings = requests.get()
-            if new_settings is None:
+            changes = requests.get()
+            if changes is None:
                 return
+            current[0] = new_settings = AvcSettings.from_flat({**current[0].values, **changes})
             kind = new_settings.values['controller']
             loop.replace_controller(build_controllers(new_settings, plant, kinds=(kind,))[kind])
             channel.set_text('controller', kind)
@@ -235,7 +238,7 @@ def _run(channel, settings):
                 if 'engage' in command:
                     loop.set_engaged(command['engage'], clear_trip=command.get('clear_trip', False))
                 if 'settings' in command:
-                    requests.put(AvcSettings.from_flat(command['settings']))
+                    requests.put(command['settings'])
 
     words[_W_STATE] = RUNNING
     try:
@@ -426,10 +429,14 @@ class LiveLoop:
             self._send({'engage': bool(engaged), 'clear_trip': bool(clear_trip)})
 
     def replace_settings(self, settings):
-        """New gains: the loop process rebuilds its controller from ``settings`` (checked by the caller)."""
+        """New gains: the loop process rebuilds its controller from ``settings`` (checked by the caller).
+
+        Only the values that changed travel (a command holds 4 kB); a restart starts from ``settings``.
+        """
+        changes = {name: value for name, value in settings.values.items() if self._settings.values[name] != value}
         self._settings = settings
-        if not self.fault:
-            self._send({'settings': settings.values})
+        if changes and not self.fault:
+            self._send({'settings': changes})
 
     # -- telemetry -----------------------------------------------------------------------------------
     def take(self):
