@@ -7,8 +7,8 @@ import pytest
 from catkin_pkg.package import parse_package
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-PACKAGES = ['acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'acme_sequencer', 'acme_avc']
-PYTHON_PACKAGES = PACKAGES[1:]
+PACKAGES = sorted(path.parent.name for path in (ROOT / 'src').glob('*/package.xml'))
+PYTHON_PACKAGES = sorted(path.parent.name for path in (ROOT / 'src').glob('*/setup.py'))
 
 
 @pytest.mark.parametrize('name', PACKAGES)
@@ -17,7 +17,21 @@ def test_package_xml_is_valid_format_3(name):
     assert package.name == name
     assert package.package_format == 3
     build_type = package.get_build_type()
-    assert build_type == ('ament_cmake' if name == 'acme_msgs_py' else 'ament_python')
+    assert build_type == ('ament_python' if name in PYTHON_PACKAGES else 'ament_cmake')
+
+
+def test_the_license_file_is_apache_2():
+    text = (ROOT / 'LICENSE').read_text()
+    assert 'Apache License' in text and 'Version 2.0, January 2004' in text
+
+
+@pytest.mark.parametrize('name', PACKAGES)
+def test_every_package_declares_the_license_of_the_license_file(name):
+    assert [str(license) for license in parse_package(str(ROOT / 'src' / name / 'package.xml')).licenses] == ['Apache-2.0']
+    if name in PYTHON_PACKAGES:
+        tree = ast.parse((ROOT / 'src' / name / 'setup.py').read_text())
+        licenses = [ast.literal_eval(k.value) for k in ast.walk(tree) if isinstance(k, ast.keyword) and k.arg == 'license']
+        assert licenses == ['Apache-2.0']
 
 
 def _console_scripts(name):

@@ -10,13 +10,14 @@ feedback's finalists are re-run with the feedforward and the best of them kept.
     acme-avc-compare                      # writes runs/avc/avc_<case>.png
     acme-avc-compare --out docs/img       # the README figures
 """
-import argparse
 import json
 import os
 import sys
 import time
 
 import numpy as np
+
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .cases import METRIC_WINDOW_S, THESIS_REDUCTIONS, thesis_cases
 from .comparison import (drift_study, run_cases, select_for_composite, tone_bounds, tune_thesis,
@@ -31,7 +32,8 @@ _LABELS = {'thesis_pp': 'thesis P+P (tuned)', 'velocity_fb': 'velocity feedback'
 
 
 def _parser():
-    parser = argparse.ArgumentParser(prog='acme-avc-compare', description=__doc__.split('\n\n')[0])
+    parser = program_parser('acme-avc-compare', 'acme_avc', __doc__.split('\n\n')[0],
+                            {0: 'compared', EXIT_BROKEN_PIPE: 'the reader closed the pipe'})
     parser.add_argument('--config', default=os.path.normpath(_DEFAULT_CONFIG), help='ROS params file (config/avc.yaml)')
     parser.add_argument('--out', default='runs/avc', help='directory for the PNG plots (default runs/avc)')
     parser.add_argument('--rate-hz', type=float, help='loop rate, overrides the config (Hz)')
@@ -84,6 +86,7 @@ def _plot(out_dir, run, outcomes, dt_s):
     return path
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-avc-compare``."""
     args = _parser().parse_args(argv)

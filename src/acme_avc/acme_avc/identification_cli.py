@@ -5,17 +5,20 @@ every row (tracker poses against the printed displacement, missing poses, slips)
 on the rows it can defend within the working force range and over the whole range, and ends with ONE
 JSON line of the figures. ``--out DIR`` also writes ``structure_identification.png``.
 """
-import argparse
 import json
 import math
 import os
 import sys
 
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+
 from .structure import identification as idn
 
 
 def _parse(argv):
-    parser = argparse.ArgumentParser(prog='acme-stiffness-id', description=__doc__.split('\n\n')[0])
+    parser = program_parser('acme-stiffness-id', 'acme_avc', __doc__.split('\n\n')[0],
+                            {0: 'fitted', 2: 'the CSV could not be read (the message names it)',
+                             EXIT_BROKEN_PIPE: 'the reader closed the pipe'})
     parser.add_argument('csv', nargs='?', help='Appendix C CSV (default: the shipped copy)')
     parser.add_argument('--out', help='directory for structure_identification.png (default: no plot)')
     return parser.parse_args(argv)
@@ -93,6 +96,7 @@ def _plot(out, verdicts, fits):
     return path
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Audit and fit the Appendix C data; returns the exit status."""
     args = _parse(argv)

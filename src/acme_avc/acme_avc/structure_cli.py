@@ -7,13 +7,14 @@ figures. Writes PNGs ``structure_*.png`` to ``--out`` (default ``runs/structure`
 if a thesis check fails (a resonance beyond +-10 %, a quasi-static stiffness beyond 5 %, an effort
 beyond its limit).
 """
-import argparse
 import json
 import math
 import os
 import sys
 
 import numpy as np
+
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 import acme_kinematics as ak
 
@@ -26,7 +27,9 @@ PLOT_NAMES = ('structure_bode.png', 'structure_quasi_static.png', 'structure_sen
 
 
 def _parse(argv):
-    parser = argparse.ArgumentParser(prog='acme-structure', description=__doc__.split('\n\n')[0])
+    parser = program_parser('acme-structure', 'acme_avc', __doc__.split('\n\n')[0],
+                            {0: 'every thesis check passed', 1: 'a thesis check failed', 2: 'bad parameters or file',
+                             EXIT_BROKEN_PIPE: 'the reader closed the pipe'})
     parser.add_argument('--out', default=os.path.join('runs', 'structure'), help='directory for the PNGs')
     parser.add_argument('--config', help='params file with a "structure: ros__parameters:" block '
                         '(default: structure.yaml found as every ACME program finds its config, '
@@ -255,6 +258,7 @@ def _plots(out, model, quasi, dynamic, cases, spectrum):
     return paths
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Run the 4.4.2 verifications; returns the exit status."""
     args = _parse(argv)

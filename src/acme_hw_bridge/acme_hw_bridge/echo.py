@@ -13,7 +13,6 @@ from the topic's type string (``pkg/msg/Type``); messages are converted to YAML 
 adapted to the publishers' (reliable and transient-local when they all are), so latched topics
 such as ``cell_handshake`` print their last message too.
 """
-import argparse
 import array
 import importlib
 import sys
@@ -23,6 +22,8 @@ import rclpy
 import yaml
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['import_message_type', 'message_to_dict', 'message_to_yaml', 'select_field', 'EchoNode', 'main']
 
@@ -136,7 +137,9 @@ def _wait_for_topic(node, topic, timeout_s):
 
 
 def _parse(argv):
-    parser = argparse.ArgumentParser(prog='acme-echo', description=__doc__.split('\n\n')[0])
+    parser = program_parser('acme-echo', 'acme_hw_bridge', __doc__.split('\n\n')[0],
+                            {0: 'printed (or listed) what was asked', 1: 'no such topic or type',
+                             EXIT_BROKEN_PIPE: 'the reader closed the pipe'})
     parser.add_argument('topic', nargs='?', help='topic to print; none: list topics with their types')
     parser.add_argument('--once', action='store_true', help='print one message and exit')
     parser.add_argument('--field', help='print only this dotted field, e.g. header.stamp')
@@ -148,12 +151,13 @@ def _parse(argv):
     return parser.parse_args(argv)
 
 
+@exits_quietly_on_closed_pipe
 def main(args=None):
     """Entry point of `acme-echo`; returns the exit status."""
     argv = sys.argv if args is None else args
+    options = _parse(rclpy.utilities.remove_ros_args(argv)[1:])
     rclpy.init(args=argv)
     try:
-        options = _parse(rclpy.utilities.remove_ros_args(argv)[1:])
         lister = Node('acme_echo_discovery', start_parameter_services=False)
         if options.topic is None:
             for name, types in _discover_topics(lister, options.spin_time):

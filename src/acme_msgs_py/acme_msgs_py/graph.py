@@ -5,14 +5,25 @@ Every node of a graph runs in the graph's namespace (default ``/acme``) with ``/
 itself is a choice of whoever starts the graph (``-p use_sim_time:=true`` with the sim bridge, as
 ``acme-cell`` does); on the real machine every node runs on the system clock, ROS' default.
 """
+import os
 import sys
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.utilities import remove_ros_args
+
+from .cli import program_parser
 
 __all__ = ['DEFAULT_NAMESPACE', 'graph_ros_args', 'run_node']
 
 DEFAULT_NAMESPACE = '/acme'
+
+NODE_EXIT_CODES = {0: 'shut down (Ctrl-C, SIGTERM or a shutdown request)',
+                   2: 'a parameter was refused (the message names it)'}
+_ROS_ARGUMENTS_HELP = f"""ROS arguments (after --ros-args):
+  -r __ns:=/acme2              graph namespace (default {DEFAULT_NAMESPACE}; the clock is remapped into it)
+  --params-file config/F.yaml  parameters (one file per concern under config/)
+  -p name:=value               one parameter, e.g. -p use_sim_time:=true beside the sim bridge"""
 
 
 def graph_ros_args(args, namespace=None):
@@ -49,7 +60,9 @@ def run_node(make_node, args=None, num_threads=2, on_start=None, on_exit=None):
     int
         Exit status.
     """
-    rclpy.init(args=graph_ros_args(sys.argv if args is None else args))
+    argv = sys.argv if args is None else args
+    _answer_help_and_version(make_node, argv)
+    rclpy.init(args=graph_ros_args(argv))
     try:
         node = make_node()
     except ValueError as error:
@@ -71,3 +84,13 @@ def run_node(make_node, args=None, num_threads=2, on_start=None, on_exit=None):
         node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def _answer_help_and_version(make_node, argv):
+    """``--help`` and ``--version`` of a node's program, answered before ROS starts (they exit)."""
+    module = sys.modules.get(getattr(make_node, '__module__', ''), None)
+    package = module.__name__.split('.')[0] if module else 'acme_msgs_py'
+    description = ((module.__doc__ or '') if module else '').strip().split('\n\n')[0]
+    parser = program_parser(os.path.basename(argv[0]) if argv else package, package, description,
+                            NODE_EXIT_CODES, epilog=_ROS_ARGUMENTS_HELP)
+    parser.parse_known_args(remove_ros_args(argv)[1:])

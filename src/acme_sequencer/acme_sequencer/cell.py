@@ -9,8 +9,11 @@ writes the run report, stops the graph (Ctrl-C cancels the job safely first).
 
 Two graphs side by side: ``acme-cell --namespace /acme2`` (same domain, separate names and clocks) or
 ``--domain 7`` (another ROS domain). This is what ``make demo`` runs.
+
+It supervises its children: SIGINT or SIGTERM stops them all (the sequencer first, the bridge last, so
+that the bridge's own safe stop, drill off and Z retracted, is the last word); a child that dies stops
+the others and ends ``acme-cell`` with status 4, naming the child and its log.
 """
-import argparse
 import os
 import signal
 import subprocess
@@ -20,7 +23,41 @@ import threading
 import time
 from pathlib import Path
 
-__all__ = ['main', 'GraphProcesses', 'CellSimulator']
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+
+__all__ = ['main', 'GraphProcesses', 'CellSimulator', 'NodeDiedError', 'CELL_EXIT_CODES']
+
+EXIT_NODE_DIED, EXIT_INTERRUPTED, EXIT_TERMINATED = 4, 130, 143
+CELL_EXIT_CODES = {
+    0: 'every hole drilled',
+    1: 'a hole failed or the job stopped',
+    2: 'bad input (poses file)',
+    3: 'the sequencer did not come up, or the goal was rejected',
+    EXIT_NODE_DIED: 'a node of the graph died (named, with its log); the others were stopped',
+    EXIT_INTERRUPTED: 'interrupted (Ctrl-C): the job was cancelled safely, the graph stopped',
+    EXIT_TERMINATED: 'terminated (SIGTERM): the graph stopped, the bridge ending with the drill off and Z retracted',
+    EXIT_BROKEN_PIPE: 'the reader of the output closed the pipe',
+}
+#: What ``acme-cell`` starts, in start order (it stops them in the reverse order).
+GRAPH_NODES = (
+    ('bridge', 'acme_hw_bridge.bridge_node', 'bridge.yaml'),
+    ('kinematics', 'acme_kinematics.kinematics_node', 'kinematics.yaml'),
+    ('sequencer', 'acme_sequencer.sequencer_node', 'sequencer.yaml'),
+)
+
+
+class NodeDiedError(RuntimeError):
+    """A node of the graph exited while the graph was meant to run."""
+
+    def __init__(self, name, returncode, log_path=None):
+        where = f'; its log: {log_path}' if log_path else ''
+        super().__init__(f'the {name} exited with status {returncode}{where}')
+        self.name = name
+        self.returncode = returncode
+
+
+class _Terminated(Exception):
+    """SIGTERM reached acme-cell."""
 
 
 def _config(name):
@@ -59,13 +96,18 @@ class GraphProcesses:
         self.env = dict(os.environ if env is None else env)
         self.log_dir = log_dir
         self.processes = {}
+        self._lock = threading.Lock()
+        self._watch_stop = threading.Event()
 
     def start(self):
         """Start every node (the sequencer may be restarted alone with :meth:`start_sequencer`)."""
-        self._spawn('bridge', 'acme_hw_bridge.bridge_node', 'bridge.yaml',
-                    {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)), **self.extra_bridge_params})
-        self._spawn('kinematics', 'acme_kinematics.kinematics_node', 'kinematics.yaml', {})
-        self.start_sequencer()
+        bridge_params = {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)),
+                         **self.extra_bridge_params}
+        for name, module, config_name in GRAPH_NODES:
+            if name == 'sequencer':
+                self.start_sequencer()
+            else:
+                self._spawn(name, module, config_name, bridge_params if name == 'bridge' else {})
         return self
 
     def start_sequencer(self):
@@ -77,23 +119,51 @@ class GraphProcesses:
 
     def kill(self, name):
         """SIGKILL one node (a crash), and reap it."""
-        process = self.processes.pop(name)
+        with self._lock:
+            process = self.processes.pop(name)
         process.kill()
         process.wait()
 
+    def log_path(self, name):
+        """Where the node's output goes, or None when it is inherited."""
+        return Path(self.log_dir) / f'{name}.log' if self.log_dir else None
+
+    def watch(self, on_death, period_s=0.2):
+        """Call ``on_death(NodeDiedError)`` from a thread, once, when a running node exits unasked.
+
+        :meth:`kill` and :meth:`stop` are asked-for exits. Returns the watching thread.
+        """
+        def watch():
+            while not self._watch_stop.wait(period_s):
+                with self._lock:
+                    dead = [(n, p.returncode) for n, p in self.processes.items() if p.poll() is not None]
+                if dead:
+                    name, returncode = dead[0]
+                    on_death(NodeDiedError(name, returncode, self.log_path(name)))
+                    return
+        self._watch_stop.clear()
+        thread = threading.Thread(target=watch, name='graph-watch', daemon=True)
+        thread.start()
+        return thread
+
     def stop(self, timeout_s=5.0):
-        """SIGINT every node (they shut down safely), then SIGKILL what is left."""
-        for process in self.processes.values():
+        """Stop watching; SIGINT every node in the reverse start order (each shuts down safely), SIGKILL what is left.
+
+        The sequencer goes first and the bridge last, so that the bridge's safe stop is the last command
+        the machine gets.
+        """
+        self._watch_stop.set()
+        with self._lock:
+            processes = list(self.processes.items())[::-1]
+            self.processes.clear()
+        for _, process in processes:
             if process.poll() is None:
                 process.send_signal(signal.SIGINT)
-        deadline = time.monotonic() + timeout_s
-        for process in self.processes.values():
-            try:
-                process.wait(max(deadline - time.monotonic(), 0.1))
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
-        self.processes.clear()
+                try:
+                    process.wait(timeout_s)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait()
 
     def _spawn(self, name, module, config_name, params):
         args = [sys.executable, '-m', module, '--ros-args', '-r', f'__ns:={self.namespace}',
@@ -105,11 +175,15 @@ class GraphProcesses:
             args += ['-p', f'{key}:={value}']
         if name != 'bridge':
             args += ['-p', 'use_sim_time:=true']
-        output = None
-        if self.log_dir:
-            output = open(Path(self.log_dir) / f'{name}.log', 'ab')
-        self.processes[name] = subprocess.Popen(args, env=self.env, stdout=output, stderr=subprocess.STDOUT
-                                                if output else None, start_new_session=True)
+        log_path = self.log_path(name)
+        output = open(log_path, 'ab') if log_path else None
+        # A session of its own: a Ctrl-C at the terminal reaches acme-cell only, which stops the nodes in order.
+        process = subprocess.Popen(args, env=self.env, stdout=output, stderr=subprocess.STDOUT if output else None,
+                                   start_new_session=True)
+        if output:
+            output.close()
+        with self._lock:
+            self.processes[name] = process
 
 
 class CellSimulator:
@@ -155,7 +229,12 @@ class CellSimulator:
 
 
 def _parse_args(argv):
-    parser = argparse.ArgumentParser(prog='acme-cell', description=__doc__.split('\n\n')[0])
+    starts = '\n'.join(f'  {name:<11} python -m {module} --params-file config/{config_name}'
+                       for name, module, config_name in GRAPH_NODES)
+    parser = program_parser('acme-cell', 'acme_sequencer', __doc__.split('\n\n')[0], CELL_EXIT_CODES,
+                            epilog='starts, each in its own process, in the graph namespace (use_sim_time, '
+                                   '/clock remapped into it):\n' + starts + '\nand plays the cobot/PLC '
+                                   '(cell_handshake) and the drill client in this process.')
     parser.add_argument('--namespace', default='/acme', help='graph namespace (default /acme)')
     parser.add_argument('--domain', type=int, help='ROS_DOMAIN_ID for the whole graph (default: inherited)')
     parser.add_argument('--speed', type=float, default=7.0, help='sim real-time factor (default 7: about a minute)')
@@ -177,6 +256,7 @@ def _sample_poses():
     raise FileNotFoundError('samples/grid_5x10.txt not found; pass --poses')
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-cell``."""
     args = _parse_args(sys.argv[1:] if argv is None else argv)
@@ -184,10 +264,6 @@ def main(argv=None):
         os.environ['ROS_DOMAIN_ID'] = str(args.domain)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 
-    import rclpy
-    from rclpy.signals import SignalHandlerOptions
-
-    from .drill_cli import DrillClient, default_job_id, finish_run, run_with_progress
     from .poses import PosesFileError, load_poses
 
     try:
@@ -199,9 +275,46 @@ def main(argv=None):
     journal_dir = args.journal_dir or tempfile.mkdtemp(prefix='acme-journal-')
     log_dir = args.log_dir or tempfile.mkdtemp(prefix='acme-cell-logs-')
     graph = GraphProcesses(args.namespace, args.speed, journal_dir, log_dir=log_dir)
-    print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics and sequencer in {graph.namespace} '
-          f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in {log_dir}')
-    graph.start()
+    died = []
+
+    def on_node_death(error):
+        died.append(error)
+        os.kill(os.getpid(), signal.SIGUSR1)   # wakes the main thread wherever it waits
+
+    def raise_in_main(signum, frame):
+        raise died[0] if signum == signal.SIGUSR1 else _Terminated()
+
+    signal.signal(signal.SIGUSR1, raise_in_main)
+    signal.signal(signal.SIGTERM, raise_in_main)
+    try:
+        print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics and sequencer in {graph.namespace} '
+              f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in {log_dir}', flush=True)
+        graph.start()
+        graph.watch(on_node_death)
+        return _drill(args, graph, holes, poses_path, log_dir)
+    except NodeDiedError as error:
+        print(f'acme-cell: {error}; stopping the other nodes', file=sys.stderr)
+        return EXIT_NODE_DIED
+    except _Terminated:
+        print('acme-cell: SIGTERM: stopping the graph (the bridge ends with the drill off and Z retracted)',
+              file=sys.stderr)
+        return EXIT_TERMINATED
+    except KeyboardInterrupt:
+        print('acme-cell: interrupted: stopping the graph (the bridge ends with the drill off and Z retracted)',
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)   # a second SIGTERM must not cut the orderly stop short
+        graph.stop()
+
+
+def _drill(args, graph, holes, poses_path, log_dir):
+    """Play the cell and drill the job on a started graph; returns the exit status."""
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    from .drill_cli import DrillClient, default_job_id, finish_run, run_with_progress
+
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     client = DrillClient(graph.namespace, node_name='cell')
     try:
@@ -210,12 +323,12 @@ def main(argv=None):
         if not client.wait_for_sequencer(30.0):
             print(f'acme-cell: the sequencer did not come up; see {log_dir}', file=sys.stderr)
             return 3
-        print(f'acme-cell: drilling {len(holes)} holes of {poses_path}')
+        print(f'acme-cell: drilling {len(holes)} holes of {poses_path}', flush=True)
         started = time.monotonic()
         run = run_with_progress(client, holes, default_job_id(poses_path), prompt_operator=False,
                                 progress=not args.no_progress)
         if run is None:
-            return 130
+            return EXIT_INTERRUPTED
         code = finish_run(client, run, args.report_dir)
         if run.status == 'succeeded':
             cell.release_vacuum()   # the cobot holds ACME again: vacuum off, it may lift it
@@ -224,7 +337,6 @@ def main(argv=None):
     finally:
         client.close()
         rclpy.try_shutdown()
-        graph.stop()
 
 
 if __name__ == '__main__':

@@ -11,11 +11,8 @@
   journalled) and a second Ctrl-C leaves at once. At the end: a per-hole table, a run report
   (``<report-dir>/<job>-<time>-holes.csv``, ``-trace.csv``, ``-trace.png``; default ``runs/``).
 
-Exit status: 0 every hole drilled (or skipped by request), 1 a hole failed or is unconfirmed or the
-job stopped, 2 bad input (poses file, unreachable pose, settings), 3 no sequencer / goal rejected,
-130 cancelled.
+Exit status: see ``DRILL_EXIT_CODES`` (listed by ``--help``).
 """
-import argparse
 import hashlib
 import math
 import signal
@@ -28,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 import acme_kinematics as ak
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .job import UnreachableHolesError, plan_job
 from .journal import HoleJournal, JournalError, job_id_from_text
@@ -40,6 +38,14 @@ __all__ = ['main', 'DrillClient', 'JobRun', 'default_job_id', 'dry_run']
 
 THESIS_CYCLE_S = 12.0
 EXIT_OK, EXIT_HOLES, EXIT_INPUT, EXIT_NO_SEQUENCER, EXIT_CANCELLED = 0, 1, 2, 3, 130
+DRILL_EXIT_CODES = {
+    EXIT_OK: 'every hole drilled (or skipped by request)',
+    EXIT_HOLES: 'a hole failed or is unconfirmed, or the job stopped',
+    EXIT_INPUT: 'bad input: poses file, unreachable pose, settings (the message names file, line and field)',
+    EXIT_NO_SEQUENCER: 'no sequencer, goal rejected, or the sequencer vanished',
+    EXIT_CANCELLED: 'cancelled (Ctrl-C)',
+    EXIT_BROKEN_PIPE: 'the reader of the output closed the pipe',
+}
 
 
 def default_job_id(path):
@@ -300,8 +306,7 @@ def _configured_limits():
 
 
 def _parse_args(argv):
-    parser = argparse.ArgumentParser(prog='acme-drill', description=__doc__.split('\n\n')[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = program_parser('acme-drill', 'acme_sequencer', __doc__.split('\n\n')[0], DRILL_EXIT_CODES)
     parser.add_argument('--poses', required=True, type=Path,
                         help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV)')
     parser.add_argument('--job-id', help='journal key (default: file stem + content hash; the same id resumes)')
@@ -330,6 +335,7 @@ def _settings(path):
         return SequencerSettings()
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-drill``."""
     args = _parse_args(sys.argv[1:] if argv is None else argv)
@@ -374,13 +380,19 @@ def run_with_progress(client, holes, job_id, prompt_operator=True, progress=True
     """
     from tqdm import tqdm
 
-    bar = tqdm(total=len(holes), unit='hole', disable=not progress, dynamic_ncols=True)
+    # A bar only on a terminal: in a log or a pipe its carriage-return frames would be noise.
+    show_bar = progress and sys.stdout.isatty()
+    bar = tqdm(total=len(holes), unit='hole', disable=not show_bar, dynamic_ncols=True)
     state = {'finished': set(), 'prompted': False}
 
     def on_feedback(feedback):
         if feedback.last_result.id and feedback.last_result.id not in state['finished']:
             state['finished'].add(feedback.last_result.id)
             bar.update(1)
+            if progress and not show_bar:
+                print(f'hole {len(state["finished"])}/{len(holes)} {feedback.last_result.id}: '
+                      f'{Outcome(feedback.last_result.outcome).name}, ~{feedback.remaining_estimate:.0f} s left',
+                      flush=True)
         bar.set_postfix_str(f'hole {feedback.hole_id or "-"} | {feedback.phase} | {feedback.clamp_force:6.0f} N | '
                             f'~{feedback.remaining_estimate:.0f} s left', refresh=True)
         if feedback.phase == 'awaiting_placement' and prompt_operator and not state['prompted']:

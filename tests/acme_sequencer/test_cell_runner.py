@@ -1,0 +1,100 @@
+"""`acme-cell` as a graph runner: SIGINT and SIGTERM leave no child behind, a dying child stops the graph."""
+import os
+import signal
+import subprocess
+import sys
+import time
+import uuid
+from pathlib import Path
+
+import pytest
+
+
+def _children_of_graph(namespace):
+    """PIDs of the processes whose command line names the graph's namespace (the nodes acme-cell started)."""
+    pids = []
+    for entry in Path('/proc').iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            cmdline = (entry / 'cmdline').read_bytes().split(b'\0')
+        except OSError:
+            continue
+        if f'__ns:={namespace}'.encode() in cmdline:
+            pids.append(int(entry.name))
+    return pids
+
+
+def _node_pid(namespace, module):
+    for pid in _children_of_graph(namespace):
+        if module.encode() in Path(f'/proc/{pid}/cmdline').read_bytes():
+            return pid
+    return None
+
+
+def _start_cell(tmp_path, holes):
+    namespace = f'/acme_run{uuid.uuid4().hex[:8]}'
+    process = subprocess.Popen(
+        [sys.executable, '-m', 'acme_sequencer.cell', '--namespace', namespace, '--holes', str(holes),
+         '--speed', '10', '--journal-dir', str(tmp_path / 'journal'), '--report-dir', str(tmp_path / 'runs'),
+         '--log-dir', str(tmp_path)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return process, namespace
+
+
+def _read_until(process, marker, timeout_s=90.0):
+    """stdout lines up to the first one containing ``marker`` (stdout is a pipe here, not a terminal)."""
+    lines, deadline = [], time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        line = process.stdout.readline()
+        if not line:
+            break
+        lines.append(line)
+        if marker in line:
+            return lines
+    pytest.fail(f'no {marker!r} from acme-cell within {timeout_s} s; got: {"".join(lines)[-2000:]}')
+
+
+def _assert_no_child_left(namespace, timeout_s=5.0):
+    deadline = time.monotonic() + timeout_s
+    while _children_of_graph(namespace) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert _children_of_graph(namespace) == [], 'acme-cell left nodes of its graph running'
+
+
+@pytest.mark.parametrize('signum, status', [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_stops_every_child(tmp_path, signum, status):
+    process, namespace = _start_cell(tmp_path, holes=20)
+    try:
+        lines = _read_until(process, 'hole 1/20')
+        assert len(_children_of_graph(namespace)) == 3
+        # Without a terminal the progress is one plain line per hole, no carriage-return frames.
+        assert not any('\r' in line for line in lines)
+        process.send_signal(signum)
+        out, err = process.communicate(timeout=60)
+    finally:
+        process.kill()
+    assert process.returncode == status, err
+    _assert_no_child_left(namespace)
+
+
+def test_a_dying_child_stops_the_graph_and_is_named(tmp_path):
+    process, namespace = _start_cell(tmp_path, holes=20)
+    try:
+        _read_until(process, 'drilling 20 holes')
+        os.kill(_node_pid(namespace, 'acme_hw_bridge.bridge_node'), signal.SIGKILL)
+        out, err = process.communicate(timeout=60)
+    finally:
+        process.kill()
+    assert process.returncode == 4
+    assert 'the bridge exited with status -9' in err
+    assert str(tmp_path / 'bridge.log') in err
+    _assert_no_child_left(namespace)
+
+
+def test_help_lists_what_it_starts_and_the_exit_codes():
+    shown = subprocess.run([sys.executable, '-m', 'acme_sequencer.cell', '--help'], capture_output=True, text=True,
+                           check=True).stdout
+    for module in ('acme_hw_bridge.bridge_node', 'acme_kinematics.kinematics_node', 'acme_sequencer.sequencer_node'):
+        assert module in shown
+    assert 'exit status:' in shown and '143' in shown
