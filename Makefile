@@ -13,7 +13,7 @@ ABS_VENV = $(abspath $(VENV))
 
 env: $(VENV)/.installed $(VENV)/.interfaces
 
-$(VENV)/.installed: requirements.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/pyproject.toml)
+$(VENV)/.installed: requirements.txt $(wildcard $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/pyproject.toml))
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \

@@ -49,6 +49,8 @@ def test_ament_python_layout(name):
     assert (package_dir / name / '__init__.py').is_file()
     # colcon installs console scripts into lib/<package>, where `ros2 run` finds them.
     assert f'$base/lib/{name}' in (package_dir / 'setup.cfg').read_text()
+    # pip builds it through PEP 517, so an editable install puts them into the venv's bin/.
+    assert 'setuptools.build_meta' in (package_dir / 'pyproject.toml').read_text()
 
 
 @pytest.mark.parametrize('name', PYTHON_PACKAGES)
