@@ -313,7 +313,7 @@ def _drill(args, graph, holes, poses_path, log_dir):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    from .drill_cli import DrillClient, default_job_id, finish_run, run_with_progress
+    from .drill_cli import DrillClient, finish_run, job_id_for, program_name, run_with_progress
 
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     client = DrillClient(graph.namespace, node_name='cell')
@@ -325,8 +325,8 @@ def _drill(args, graph, holes, poses_path, log_dir):
             return 3
         print(f'acme-cell: drilling {len(holes)} holes of {poses_path}', flush=True)
         started = time.monotonic()
-        run = run_with_progress(client, holes, default_job_id(poses_path), prompt_operator=False,
-                                progress=not args.no_progress)
+        run = run_with_progress(client, holes, job_id_for(program_name(poses_path)), prompt_operator=False,
+                                progress=not args.no_progress, program=program_name(poses_path))
         if run is None:
             return EXIT_INTERRUPTED
         code = finish_run(client, run, args.report_dir)
