@@ -23,7 +23,6 @@ Exit status: see ``DRILL_EXIT_CODES`` (listed by ``--help``).
 """
 import argparse
 import getpass
-import hashlib
 import math
 import os
 import signal
