@@ -93,6 +93,7 @@ class Client:
         self.q = None
         self.tool = None
         self.drill_starts = []       # q at each drill-on edge
+        self.highest_z_since_drill = []   # per drill-on edge: the highest d1 seen after it (retract height)
         self.handshakes = []
         self._condition = threading.Condition()
         node.create_subscription(JointState, 'joint_states', self._on_joints, qos_profile_sensor_data)
@@ -112,12 +113,15 @@ class Client:
     def _on_joints(self, msg):
         with self._condition:
             self.q = self._to_vector(msg)
+            if self.highest_z_since_drill:
+                self.highest_z_since_drill[-1] = max(self.highest_z_since_drill[-1], float(self.q[0]))
             self._condition.notify_all()
 
     def _on_tool(self, msg):
         with self._condition:
             if msg.drill_on and not (self.tool is not None and self.tool.drill_on) and self.q is not None:
                 self.drill_starts.append(self.q.copy())
+                self.highest_z_since_drill.append(float(self.q[0]))
             self.tool = msg
             self._condition.notify_all()
 
@@ -215,6 +219,7 @@ def client(graph):
     graph.client.inject('clear')
     graph.client.vacuum_off()
     graph.client.drill_starts.clear()
+    graph.client.highest_z_since_drill.clear()
     graph.client.handshakes.clear()
     graph.client.drill_client.on_feedback = None
     return graph.client

@@ -1,4 +1,5 @@
 """Whole graphs in processes: a sequencer crash and its resume, two graphs side by side, the commands."""
+import json
 import os
 import re
 import signal
@@ -123,22 +124,29 @@ def test_dry_run_prints_the_order_and_the_cycle_estimate(tmp_path):
 
 def test_the_drill_command_runs_a_job_and_writes_its_report(graph, tmp_path):
     poses = tmp_path / 'two.txt'
-    # A comment of its own makes a job of its own (the job id hashes the file), also on a rerun.
     poses.write_text(f'# {uuid.uuid4().hex}\n' + '\n'.join(
         line for line in (SAMPLES / 'grid_5x10.txt').read_text().splitlines() if line.startswith(('R4C01 ', 'R4C02 '))) + '\n')
     env = dict(os.environ, ACME_JOURNAL_DIR=str(tmp_path / 'unused'))
     started = time.monotonic()
     done = subprocess.run([sys.executable, '-m', 'acme_sequencer.drill_cli', '--poses', str(poses), '--yes',
                            '--namespace', graph.namespace, '--drill-time', '3', '--report-dir', str(tmp_path / 'r'),
-                           '--no-progress', '--release'], capture_output=True, text=True, env=env, timeout=60)
+                           '--no-progress', '--release'], capture_output=True, text=True, env=env, timeout=120)
     assert done.returncode == 0, done.stdout + done.stderr
     assert 'R4C01' in done.stdout and 'DRILLED' in done.stdout and 'release: vacuum off' in done.stdout
     reports = sorted(p.name.split('-')[-1] for p in (tmp_path / 'r').iterdir())
-    assert reports == ['holes.csv', 'trace.csv', 'trace.png']
+    assert reports == ['holes.csv', 'job.json', 'trace.csv', 'trace.png']
+    job = json.loads(next((tmp_path / 'r').glob('*-job.json')).read_text())
+    assert job['program'] == 'two' and len(job['program_hash']) == 64 and len(job['config_hash']) == 64
+    assert job['job_id'].startswith('two--') and job['clamp_force_threshold_n'] == 700.0
+    holes = next((tmp_path / 'r').glob('*-holes.csv')).read_text().splitlines()
+    first = dict(zip(holes[0].split(','), holes[1].split(',')))
+    # The pose measured when the drill came on is within the bridge's goal tolerance of the commanded one.
+    assert abs(float(first['measured_x_mm']) - float(first['commanded_x_mm'])) < 0.5
+    assert float(first['mean_clamp_force_n']) > 700 and first['start_utc'].endswith('Z')
     trace = next((tmp_path / 'r').glob('*-trace.csv')).read_text().splitlines()
     # Clamp samples travel best-effort at 800 per wall second (x10): judge the trace by the press it shows.
     assert trace[0] == 't_s,clamp_force_n,phase,hole_id' and any(float(row.split(',')[1]) > 700 for row in trace[1:])
-    assert time.monotonic() - started < 60
+    assert time.monotonic() - started < 120   # ~15 s on an idle host: two holes, the report with its plot
 
 
 def test_ctrl_c_in_the_drill_command_cancels_safely(graph, client, tmp_path):

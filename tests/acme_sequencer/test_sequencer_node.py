@@ -100,6 +100,31 @@ def test_an_unreachable_pose_refuses_the_goal_before_any_motion(client):
     assert abs(client.q - before).max() < 1e-4 and client.drill_starts == []
 
 
+@pytest.mark.parametrize('values, hole_list, message', [
+    (dict(clamp_force_threshold_n=100.0), GRID[:1], "request: field clamp_force_threshold (acme-drill --clamp-force): "
+                                                    "100 N is below the bridge's drill threshold 600 N"),
+    (dict(drill_time_s=40.0), GRID[:1], "40 s is within 5 s (drill_time_margin_s) of the bridge's drill limit 30 s"),
+    (dict(), [GRID[0], HolePose('twin', GRID[0].position_m, 0.0, 0.0, 'twin.txt:4')],
+     "twin.txt:4: field X Y Z: hole 'twin' is 0.00 mm from hole 'R1C01' (" + str(SAMPLES / 'grid_5x10.txt') + ":5)"),
+])
+def test_the_action_server_validates_like_the_dry_run_before_any_motion(client, values, hole_list, message):
+    client.wait_for(lambda: client.q is not None)
+    before = client.q.copy()
+    run = client.drill_client.drill(hole_list, job_id(), placement_confirmed=True, **values)
+    assert run.status == 'aborted' and not run.result.success and not run.result.holes
+    assert message in run.result.message, run.result.message
+    assert abs(client.q - before).max() < 1e-4 and client.drill_starts == []
+
+
+@pytest.mark.parametrize('retract, low_m, high_m', [('clearance', 0.0325, 0.0345), ('safe', 0.0545, 0.0565)])
+def test_the_retract_height_between_holes_is_the_jobs(client, retract, low_m, high_m):
+    run = client.drill_client.drill(GRID[30:32], job_id(), placement_confirmed=True, drill_time_s=QUICK_DRILL_S,
+                                    retract=retract)
+    assert run.result.success, run.result.message
+    between = client.highest_z_since_drill[0]   # from the first drill-on to the second: the retract between
+    assert low_m <= between <= high_m, (retract, between)
+
+
 def test_skip_unreachable_drills_the_others(client):
     tilted = HolePose('tilted', GRID[1].position_m, math.radians(15.0), 0.0)
     run = client.drill_client.drill([GRID[0], tilted], job_id(), placement_confirmed=True, skip_unreachable=True,

@@ -162,7 +162,7 @@ class CommandInterfaces:
         except (CommandRefusedError, ValueError) as exc:
             return self._finish(goal_handle, result, False, f'move_to refused: {exc}')
         success, message = self._motion.run(target, goal.speed_scale, goal.stop_at_clamp_force,
-                                            _MoveRequester(goal_handle))
+                                            _MoveRequester(goal_handle), goal.min_travel_z)
         return self._finish(goal_handle, result, success, message)
 
     def _finish(self, goal_handle, result, success: bool, message: str):

@@ -18,7 +18,7 @@ from .backend import BackendError, JointGoal, MachineState
 from .control import ControlLoop
 from .interlocks import CommandRefusedError
 
-__all__ = ['MotionExecutor', 'MotionRequester', 'MotionTolerances', 'move_phases']
+__all__ = ['MotionExecutor', 'MotionRequester', 'MotionTolerances', 'check_travel_height', 'move_phases']
 
 _STOPPED_VELOCITY = 1e-4        # m/s, rad/s: a joint slower than this has arrived
 
@@ -62,10 +62,18 @@ class MotionExecutor:
         self._is_running = is_running
 
     def run(self, target, speed_scale: float, stop_force_n: float,
-            requester: MotionRequester | None) -> tuple[bool, str]:
-        """Drive to ``target`` in safe phases; returns (success, message)."""
+            requester: MotionRequester | None, min_travel_d1_m: float = 0.0) -> tuple[bool, str]:
+        """Drive to ``target`` in safe phases; returns (success, message).
+
+        ``min_travel_d1_m`` > 0: the job's retract height; X-Y and tilt travel below it is refused.
+        """
         c = self._control
         with c.lock:
+            state = c.state
+            try:
+                check_travel_height(state.joints.position, target, min_travel_d1_m, self._settings().goal_tolerance_m)
+            except CommandRefusedError as exc:
+                return False, f'move_to refused: {exc}'
             token = c.take_motion('preempted by a newer motion command')
             state = c.state
         phases = move_phases(state.joints.position, target)
@@ -148,6 +156,17 @@ def move_phases(current, target) -> list[tuple[float, ...]]:
     if target[0] > current[0]:      # Z up first, then travel at the target height
         return [(target[0],) + current[1:], target]
     return [(current[0],) + target[1:], target]   # travel at the current height, then Z down
+
+
+def check_travel_height(current, target, min_travel_d1_m: float, tolerance_m: float) -> None:
+    """Refuse a move whose X-Y or tilt travel (at the phased height) would run below ``min_travel_d1_m``."""
+    current, target = tuple(current), tuple(target)
+    if min_travel_d1_m <= 0.0 or not any(abs(t - c) > 1e-9 for t, c in zip(target[1:], current[1:])):
+        return
+    travel_d1 = max(current[0], target[0])   # move_phases travels at the higher of the two heights
+    if travel_d1 < min_travel_d1_m - tolerance_m:
+        raise CommandRefusedError(f'X-Y travel at d1 {travel_d1 * 1e3:.2f} mm is below the job\'s retract height '
+                                  f'{min_travel_d1_m * 1e3:.2f} mm')
 
 
 def _move_duration(current, target, speeds) -> float:

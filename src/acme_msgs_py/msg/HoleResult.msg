@@ -2,7 +2,7 @@
 uint8 DRILLED=0
 uint8 FAILED=1
 uint8 SKIPPED=2                 # skipped by request (unreachable pose with skip_unreachable, or already drilled)
-uint8 UNCONFIRMED=3             # started in an earlier run but not confirmed complete: needs the operator
+uint8 UNCONFIRMED=3             # started in an earlier run but not confirmed complete: acme-drill resolve
 string id
 uint32 index                    # 0-based position in the goal's hole list
 uint8 outcome
@@ -11,3 +11,11 @@ builtin_interfaces/Time start   # start of the hole (positioning)
 builtin_interfaces/Time end
 float64 peak_clamp_force        # N
 float64 drill_time              # s, solenoid-on time
+# For the run report (traceability):
+float64[] measured_pose         # x, y, z (m), a, b (rad) from the measured joints when the drill came on; empty if not
+float64 mean_clamp_force        # N, mean while drilling (0 if it did not drill)
+bool feed_end_reached           # the feed-stroke end sensor fired while drilling
+float64 vibration_rms           # m/s^2, AVC nose acceleration RMS while drilling; NaN when the AVC did not run
+string avc_state                # '' when the AVC did not run; else "engaged", "off" and the supervisor's reason
+float64 start_utc               # wall clock, s since the epoch (UTC)
+float64 end_utc

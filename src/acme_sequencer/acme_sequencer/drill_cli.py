@@ -20,8 +20,9 @@ drilled|redrill|skip`` (journalled with time and who), never by editing the prog
   (``<report-dir>/<job>-<time>-holes.csv``, ``-trace.csv``, ``-trace.png``; default ``runs/``).
 
 Exit status: 0 every hole drilled (or skipped by request), 1 a hole failed or is unconfirmed or the
-job stopped, 2 bad input (poses file, unreachable pose, settings), 3 no sequencer / goal rejected,
-130 cancelled.
+job stopped or was refused by the sequencer (e.g. a finished job), 2 bad input (poses file, option,
+unreachable pose, settings, no terminal without --yes, resume not agreed), 3 no sequencer / goal
+rejected, 130 cancelled.
 """
 import argparse
 import getpass
@@ -38,9 +39,9 @@ from pathlib import Path
 
 from .journal import RESOLUTIONS, HoleJournal, JournalError, job_id_from_text
 from .poses import PosesFileError, format_number, load_poses, program_hash
-from .report import HoleRow, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
+from .report import HoleRow, JobInfo, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
 from .sequence import HOLE_PHASES_IN_ORDER, Outcome
-from .settings import RETRACT_MODES, SequencerSettings, load_settings
+from .settings import RETRACT_MODES, SequencerSettings, load_settings, software_version
 from .validation import JobRequest, JobValidationError, MachineLimits, validate_job
 
 __all__ = ['main', 'DrillClient', 'JobRun', 'dry_run', 'job_id_for', 'last_unfinished_job', 'program_name',
@@ -48,6 +49,11 @@ __all__ = ['main', 'DrillClient', 'JobRun', 'dry_run', 'job_id_for', 'last_unfin
 
 THESIS_CYCLE_S = 12.0
 EXIT_OK, EXIT_HOLES, EXIT_INPUT, EXIT_NO_SEQUENCER, EXIT_CANCELLED = 0, 1, 2, 3, 130
+
+
+def _mm_deg(pose_m_rad):
+    x, y, z, a, b = pose_m_rad
+    return (x * 1e3, y * 1e3, z * 1e3, math.degrees(a), math.degrees(b))
 
 
 def program_name(path):
@@ -96,13 +102,33 @@ class JobRun:
     rejected: bool = False
     cancelled: bool = False
     lost: bool = False      # the sequencer vanished before answering (crash): see its journal
+    holes: list = field(default_factory=list)      # the program's HolePose, goal order
+    identity: dict = field(default_factory=dict)   # program, program_hash, panel_id, operator
 
     def rows(self):
-        """HoleRow per hole of the result (goal order)."""
+        """HoleRow per hole of the result (goal order), with the commanded and measured poses (mm, deg)."""
         if self.result is None:
             return []
-        return [HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time)
-                for h in self.result.holes]
+        rows = []
+        for h in self.result.holes:
+            commanded = ()
+            if h.index < len(self.holes):
+                hole = self.holes[h.index]
+                commanded = _mm_deg((*hole.position_m, hole.tilt_a_rad, hole.tilt_b_rad))
+            rows.append(HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time,
+                                commanded, _mm_deg(h.measured_pose) if len(h.measured_pose) == 5 else (),
+                                h.mean_clamp_force, h.feed_end_reached, h.vibration_rms, h.avc_state, h.start_utc,
+                                h.end_utc))
+        return rows
+
+    def job_info(self):
+        """The JobInfo of the run report."""
+        result = self.result
+        return JobInfo(self.job_id, self.identity.get('panel_id', ''), self.identity.get('program', ''),
+                       self.identity.get('program_hash', ''), self.identity.get('operator', ''),
+                       result.software_version if result else '', result.config_hash if result else '',
+                       result.clamp_force_threshold if result else math.nan,
+                       result.clamp_force_stop if result else math.nan, self.status)
 
     def exit_code(self):
         """The command's exit status for this run."""
@@ -224,7 +250,8 @@ class DrillClient:
                                   allow_large=request.allow_large, resume=resume, program=program,
                                   program_hash=program_hash, panel_id=panel_id, operator_name=operator)
         goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform()), source=h.source) for h in holes]
-        run = JobRun(job_id)
+        run = JobRun(job_id, holes=list(holes), identity=dict(program=program, program_hash=program_hash,
+                                                              panel_id=panel_id, operator=operator))
         self._abandon.clear()
         with self._lock:
             self._run = run
@@ -336,7 +363,10 @@ def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None
 
 def _parse_args(argv):
     parser = argparse.ArgumentParser(prog='acme-drill', description=__doc__.split('\n\n')[0],
+                                     epilog=__doc__[__doc__.index('Exit status'):].strip() + '\n\n'
+                                            'acme-drill resolve JOB HOLE --as drilled|redrill|skip: see acme-drill resolve --help',
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--version', action='version', version=f'%(prog)s {software_version()}')
     parser.add_argument('--poses', required=True, type=Path,
                         help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV)')
     parser.add_argument('--panel', help='the panel drilled (e.g. its serial number): job id <program>--<panel>')
@@ -573,7 +603,7 @@ def finish_run(client, run, report_dir, release=False, out=sys.stdout):
         return EXIT_NO_SEQUENCER
     print_summary(run, out)
     stem = f'{run.job_id}-{time.strftime("%Y%m%dT%H%M%S")}'
-    paths = write_report(report_dir, stem, run.rows(), run.events, run.trace)
+    paths = write_report(report_dir, stem, run.rows(), run.events, run.trace, run.job_info())
     print('report: ' + ', '.join(str(p) for p in paths), file=out)
     if release and run.status == 'succeeded':
         _, message = client.release()

@@ -171,25 +171,24 @@ def estimate_cycle(q, order, start_q, speeds=ActuatorSpeeds(), params=CycleParam
     """
     q = np.asarray(q, dtype=float).reshape(-1, 5)
     order = tuple(int(i) for i in order)
-    times = np.zeros((len(order), len(HOLE_PHASES)))
-    previous = np.asarray(start_q, dtype=float)
-    ceiling = previous[_Z]  # Z never rises above the start (home): the retract height saturates there
+    start_q = np.asarray(start_q, dtype=float)
+    if not order:
+        return CycleEstimate(order, np.zeros((0, len(HOLE_PHASES))))
+    # Vectorised over the holes (no Python loop: 10,000 holes in milliseconds).
+    target = q[list(order)]
+    ceiling = start_q[_Z]  # Z never rises above the start (home): the retract height saturates there
+    following_z = np.append(target[1:, _Z], target[-1, _Z])
+    clear_d1 = np.minimum(target[:, _Z] + params.clearance_m, ceiling)
+    retract_to = np.minimum(np.maximum(target[:, _Z], following_z) + params.clearance_m, ceiling)
+    previous = np.vstack([start_q[None, :], target[:-1]])   # the travel does not depend on Z
+    travel = travel_time_s(previous, target, speeds)
+    travel[0] = max(travel[0], float(move_time_s(start_q[_Z] - clear_d1[0], speeds.z_speed_m_s, speeds.z_accel_m_s2)))
     press = move_time_s(params.clamp_press_depth_m, speeds.z_speed_m_s, speeds.z_accel_m_s2)
-    for row, index in enumerate(order):
-        target = q[index]
-        following = q[order[row + 1]] if row + 1 < len(order) else target
-        clear_d1 = min(target[_Z] + params.clearance_m, ceiling)
-        travel = float(travel_time_s(previous, target, speeds))
-        if row == 0:
-            travel = max(travel, float(move_time_s(previous[_Z] - clear_d1, speeds.z_speed_m_s,
-                                                   speeds.z_accel_m_s2)))
-        approach = move_time_s(clear_d1 - target[_Z], speeds.z_speed_m_s, speeds.z_accel_m_s2)
-        retract_to = min(max(target[_Z], following[_Z]) + params.clearance_m, ceiling)
-        retract = move_time_s(retract_to - target[_Z] + params.clamp_press_depth_m, speeds.z_speed_m_s,
-                              speeds.z_accel_m_s2)
-        times[row] = (travel, approach + press + params.per_hole_overhead_s, params.drill_time_s, retract)
-        previous = target.copy()
-        previous[_Z] = retract_to
+    approach = move_time_s(clear_d1 - target[:, _Z], speeds.z_speed_m_s, speeds.z_accel_m_s2)
+    retract = move_time_s(retract_to - target[:, _Z] + params.clamp_press_depth_m, speeds.z_speed_m_s,
+                          speeds.z_accel_m_s2)
+    times = np.column_stack([travel, approach + press + params.per_hole_overhead_s,
+                             np.full(len(order), params.drill_time_s), retract])
     return CycleEstimate(order, times)
 
 

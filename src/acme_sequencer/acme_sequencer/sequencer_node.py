@@ -33,7 +33,7 @@ from acme_msgs_py.action import DrillSequence, MoveTo
 from acme_msgs_py.conversions import joint_state_to_vector
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
-from acme_msgs_py.msg import CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
+from acme_msgs_py.msg import AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
 from acme_msgs_py.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
@@ -44,7 +44,7 @@ from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings, software_version
 from .validation import JobRequest, MachineLimits, check_request, validate_job
 
-__all__ = ['SequencerNode', 'main']
+__all__ = ['SequencerNode', 'feedback_for', 'hole_result_msg', 'main']
 
 _AT_TARGET_M = 0.0005   # d1 within this of a Z target counts as there (m)
 _FIRST_TRY_WALL_S = 1.0  # wall time a service has to answer before the request is sent again (s)
@@ -71,13 +71,43 @@ class _PlantView:
         self.peak_clamp_force_n = 0.0
         self.vacuum = None
         self.tool = None
+        self.avc = None
+        self.start_drilling()
+        self.drilling = False
+
+    def start_drilling(self):
+        """Start the per-hole drilling statistics (mean clamp force, feed end, AVC) for the run report."""
+        with self.condition:
+            self.drilling = True
+            self.force_sum, self.force_count, self.feed_end = 0.0, 0, False
+            self.avc_square_sum, self.avc_count, self.avc_states = 0.0, 0, set()
 
     def update(self, **values):
         with self.condition:
             for name, value in values.items():
                 setattr(self, name, value)
-            if 'clamp_force_n' in values and math.isfinite(values['clamp_force_n']):
-                self.peak_clamp_force_n = max(self.peak_clamp_force_n, values['clamp_force_n'])
+            force = values.get('clamp_force_n', math.nan)
+            if math.isfinite(force):
+                self.peak_clamp_force_n = max(self.peak_clamp_force_n, force)
+            if not self.drilling:
+                return
+            if math.isfinite(force):
+                self.force_sum, self.force_count = self.force_sum + force, self.force_count + 1
+            if values.get('tool') is not None and values['tool'].feed_at_end:
+                self.feed_end = True
+            avc = values.get('avc')
+            if avc is not None:
+                if math.isfinite(avc.accel_rms):
+                    self.avc_square_sum, self.avc_count = self.avc_square_sum + avc.accel_rms ** 2, self.avc_count + 1
+                self.avc_states.add('engaged' if avc.engaged else f'off{": " + avc.supervisor if avc.supervisor else ""}')
+
+    def drilling_details(self):
+        """The drilling statistics so far: mean clamp force (N), feed end, vibration RMS (m/s^2), AVC state."""
+        with self.condition:
+            return {'mean_clamp_force_n': self.force_sum / self.force_count if self.force_count else math.nan,
+                    'feed_end_reached': self.feed_end,
+                    'vibration_rms_m_s2': math.sqrt(self.avc_square_sum / self.avc_count) if self.avc_count else math.nan,
+                    'avc_state': ', '.join(sorted(self.avc_states))}
             self.condition.notify_all()
 
 
@@ -112,6 +142,8 @@ class SequencerNode(Node):
                                  qos_profile_sensor_data, callback_group=state)
         self.create_subscription(ToolState, 'tool_state', lambda m: self._plant.update(tool=m),
                                  qos_profile_sensor_data, callback_group=state)
+        self.create_subscription(AvcTelemetry, 'avc/telemetry', lambda m: self._plant.update(avc=m), 10,
+                                 callback_group=state)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
         self._handshake = self.create_publisher(CellHandshake, 'cell_handshake', latched)
@@ -256,6 +288,9 @@ class SequencerNode(Node):
         self._sequence = sequence
         self._placement.clear()
         job = _Job(goal_handle, goal.job_id, plan, sequence, process, self._now_s())
+        # The bridge refuses X-Y travel below the lowest retract height of the job (a second, independent check).
+        job.min_travel_d1_m = min((retract_d1_m(plan.holes[i].q[Z], plan.holes[i].q[Z], process.retract_clearance_m,
+                                                ak.HOME_Q[Z]) for i in plan.order), default=0.0)
         self.get_logger().info(
             f'job {goal.job_id!r}: {len(plan.order)} holes to drill, {len(plan.preset)} decided before motion, '
             f'estimated {plan.estimate.total_s:.1f} s of drilling')
@@ -273,7 +308,7 @@ class SequencerNode(Node):
                 phase = sequence.handle(interrupt.event, self._now_s(), interrupt.detail,
                                         peak_clamp_force_n=self._plant.peak_clamp_force_n,
                                         drill_time_s=job.drill_time_s_measured,
-                                        drill_came_on=interrupt.drill_came_on)
+                                        drill_came_on=interrupt.drill_came_on, details=self._hole_details(job))
                 if phase is Phase.SAFING:
                     job.drilling_announced = False
                     self._publish_handshake(CellHandshake.FAULT, goal.job_id, sequence.message)
@@ -354,8 +389,9 @@ class SequencerNode(Node):
             if not job.drilling_announced:
                 job.drilling_announced = True
                 self._publish_handshake(CellHandshake.DRILLING, job.job_id, '')
-            self._plant.update(peak_clamp_force_n=0.0)
+            self._plant.update(peak_clamp_force_n=0.0, drilling=False)
             job.drill_time_s_measured = math.nan
+            job.hole_wall_start, job.measured_pose = time.time(), ()
             if job.pending_move is not None:
                 # Started by the previous hole's retract: the bridge moves X-Y once Z is clear.
                 handle, job.pending_move = job.pending_move, None
@@ -431,6 +467,9 @@ class SequencerNode(Node):
         if not reply.success:
             raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}', drill_came_on=False)
         on_s = self._now_s()  # after the answer: the solenoid is on for at least the drill time
+        q = self._plant.q
+        job.measured_pose = (*ak.fpk(q)[:3, 3], q[TILT_A], q[TILT_B]) if q is not None else ()
+        self._plant.start_drilling()
         try:
             if self.settings.drill_end == 'time':
                 self._wait(lambda: False, job.drill_time_s, 'drilling', job, timeout_event=None)
@@ -441,11 +480,21 @@ class SequencerNode(Node):
                            timeout_event=Event.BRIDGE_FAULT)
         finally:
             job.drill_time_s_measured = self._now_s() - on_s
+            self._plant.update(drilling=False)
         self._call('drill', SetBool.Request(data=False))
         drill_time_s = self._now_s() - on_s
         # Z moves only once the machine itself reports the drill off.
         self._wait(lambda: self._plant.tool is not None and not self._plant.tool.drill_on, 1.0, 'drill off', job)
-        return {'peak_clamp_force_n': self._plant.peak_clamp_force_n, 'drill_time_s': drill_time_s}
+        return {'peak_clamp_force_n': self._plant.peak_clamp_force_n, 'drill_time_s': drill_time_s,
+                'details': self._hole_details(job)}
+
+    def _hole_details(self, job):
+        """What the run report records of the current hole besides the outcome (JSON values; UTC wall clock)."""
+        details = {'measured_pose': [float(v) for v in job.measured_pose], 'start_utc': job.hole_wall_start,
+                   'end_utc': time.time()}
+        if job.measured_pose:
+            details.update(self._plant.drilling_details())
+        return details
 
     def _make_safe(self, job):
         """Drill off, stop any move, Z fully retracted; only a lost bridge interrupts this."""
@@ -464,11 +513,14 @@ class SequencerNode(Node):
         result = DrillSequence.Result()
         sequence = job.sequence
         results = sequence.ordered_results()
-        result.holes = [self._hole_msg(r) for r in results]
+        result.holes = [hole_result_msg(r) for r in results]
         count = {outcome: sum(r.outcome is outcome for r in results) for outcome in Outcome}
         result.drilled, result.failed = count[Outcome.DRILLED], count[Outcome.FAILED]
         result.skipped, result.unconfirmed = count[Outcome.SKIPPED], count[Outcome.UNCONFIRMED]
         result.success = sequence.phase is Phase.DONE and not result.failed and not result.unconfirmed
+        result.software_version, result.config_hash = software_version(), self._config_hash()
+        result.clamp_force_threshold = job.threshold_n
+        result.clamp_force_stop = job.threshold_n * self.settings.clamp_force_margin
         try:
             journal.job_ended(sequence.phase.value, result.success, drilled=result.drilled, failed=result.failed,
                               skipped=result.skipped, unconfirmed=result.unconfirmed)
@@ -508,7 +560,8 @@ class SequencerNode(Node):
         """Send a move_to goal and wait for its acceptance; returns the goal handle (None if refused and allowed)."""
         if not self._discovered(self._move.server_is_ready):
             raise _Interrupt(Event.BRIDGE_LOST, 'move_to action server not available')
-        goal = MoveTo.Goal(mode=MoveTo.Goal.JOINT, speed_scale=1.0, stop_at_clamp_force=float(stop_at_clamp_force_n))
+        goal = MoveTo.Goal(mode=MoveTo.Goal.JOINT, speed_scale=1.0, stop_at_clamp_force=float(stop_at_clamp_force_n),
+                           min_travel_z=float(job.min_travel_d1_m if set(targets) - {Z} and not job.safing else 0.0))
         goal.joint_target = JointState(name=[JOINT_NAMES[i] for i in targets],
                                        position=[float(v) for v in targets.values()])
         accepted = self._await(self._move.send_goal_async(goal), 'move_to goal', job)
@@ -667,33 +720,8 @@ class SequencerNode(Node):
         return retract_d1_m(hole.q[Z], hole.q[Z], job.process.retract_clearance_m, ak.HOME_Q[Z])
 
     def _feedback(self, job):
-        sequence = job.sequence
-        feedback = DrillSequence.Feedback()
-        hole = sequence.current
-        feedback.total = len(sequence.holes)
-        feedback.index = hole.index if hole else 0
-        feedback.hole_id = hole.hole_id if hole else ''
-        feedback.phase = sequence.phase.value
-        force = self._plant.clamp_force_n
-        feedback.clamp_force = force if math.isfinite(force) else 0.0
-        now = self._now_s()
-        feedback.elapsed = now - job.t0_s
-        if sequence.phase not in TERMINAL_PHASES:
-            feedback.remaining_estimate = job.plan.estimate.remaining_s(sequence.done_count)
-        feedback.message = sequence.message
-        if sequence.last_finished is not None:  # O(1): no scan of the holes per message
-            feedback.last_result = self._hole_msg(sequence.last_finished)
-        job.goal_handle.publish_feedback(feedback)
-
-    def _hole_msg(self, result):
-        msg = HoleResultMsg(id=result.hole_id, index=result.index, outcome=result.outcome.value, reason=result.reason)
-        for field, value in (('start', result.start_s), ('end', result.end_s)):
-            if math.isfinite(value):
-                getattr(msg, field).sec = int(value)
-                getattr(msg, field).nanosec = int((value - int(value)) * 1e9)
-        msg.peak_clamp_force = result.peak_clamp_force_n if math.isfinite(result.peak_clamp_force_n) else 0.0
-        msg.drill_time = result.drill_time_s if math.isfinite(result.drill_time_s) else 0.0
-        return msg
+        job.goal_handle.publish_feedback(feedback_for(DrillSequence.Feedback(), job.sequence, job.plan.estimate,
+                                                      self._plant.clamp_force_n, self._now_s() - job.t0_s))
 
     def _publish_handshake(self, state, job_id, detail):
         self._handshake.publish(CellHandshake(state=state, job_id=job_id, detail=detail,
@@ -708,6 +736,47 @@ class SequencerNode(Node):
                                'overhead_wall_s': wall - self._waiting_wall_s}
         self.get_logger().info(f'job wall time {wall:.2f} s, of which {wall - self._waiting_wall_s:.3f} s not '
                                f'waiting for the plant')
+
+
+def feedback_for(feedback, sequence, estimate, clamp_force_n, elapsed_s):
+    """Fill a DrillSequence feedback from the sequence: O(1) in the number of holes (no scan per message)."""
+    hole = sequence.current
+    feedback.total = len(sequence.holes)
+    feedback.index = hole.index if hole else 0
+    feedback.hole_id = hole.hole_id if hole else ''
+    feedback.phase = sequence.phase.value
+    feedback.clamp_force = clamp_force_n if math.isfinite(clamp_force_n) else 0.0
+    feedback.elapsed = elapsed_s
+    if sequence.phase not in TERMINAL_PHASES:
+        feedback.remaining_estimate = estimate.remaining_s(sequence.done_count)
+    feedback.message = sequence.message
+    if sequence.last_finished is not None:
+        feedback.last_result = hole_result_msg(sequence.last_finished)
+    return feedback
+
+
+def hole_result_msg(result):
+    """A HoleResult message of a sequence HoleResult, with the run report's measurements."""
+    msg = HoleResultMsg(id=result.hole_id, index=result.index, outcome=result.outcome.value, reason=result.reason)
+    for field, value in (('start', result.start_s), ('end', result.end_s)):
+        if math.isfinite(value):
+            getattr(msg, field).sec = int(value)
+            getattr(msg, field).nanosec = int((value - int(value)) * 1e9)
+    msg.peak_clamp_force = _finite_or(result.peak_clamp_force_n, 0.0)
+    msg.drill_time = _finite_or(result.drill_time_s, 0.0)
+    details = result.details or {}
+    msg.measured_pose = [float(v) for v in details.get('measured_pose', ())]
+    msg.mean_clamp_force = _finite_or(details.get('mean_clamp_force_n', 0.0), 0.0)
+    msg.feed_end_reached = bool(details.get('feed_end_reached', False))
+    msg.vibration_rms = float(details.get('vibration_rms_m_s2', math.nan))
+    msg.avc_state = str(details.get('avc_state', ''))
+    msg.start_utc = float(details.get('start_utc', 0.0))
+    msg.end_utc = float(details.get('end_utc', 0.0))
+    return msg
+
+
+def _finite_or(value, default):
+    return float(value) if value is not None and math.isfinite(value) else default
 
 
 def _joint_vector_or_nan(joint_state):
@@ -729,6 +798,9 @@ class _Job:
         self.drilling_announced = False
         self.pending_move = None     # a move sent in RETRACTING that the next POSITIONING finishes
         self.drill_time_s_measured = math.nan
+        self.min_travel_d1_m = 0.0   # the lowest retract height of the job: the bridge refuses X-Y travel below
+        self.hole_wall_start = math.nan
+        self.measured_pose = ()
 
 
 def main(args=None):

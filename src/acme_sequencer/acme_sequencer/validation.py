@@ -206,8 +206,9 @@ def core_reach(limits=None):
     limits = limits or MachineLimits()
 
     def reach(holes):
-        matrices = np.array([ak.tcp_transform(np.asarray(h.position_m), h.tilt_a_rad, h.tilt_b_rad, limits.geometry)
-                             for h in holes]).reshape(-1, 4, 4)
+        positions = np.array([h.position_m for h in holes], dtype=float).reshape(-1, 3)
+        matrices = ak.tcp_transform(positions, np.array([h.tilt_a_rad for h in holes]),
+                                    np.array([h.tilt_b_rad for h in holes]), limits.geometry).reshape(-1, 4, 4)
         return ak.reachability(matrices, limits.joints, limits.geometry)
     return reach
 
