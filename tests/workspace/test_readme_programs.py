@@ -1,4 +1,6 @@
-"""Every program the READMEs tell a user to type exists in the venv and answers --help and --version."""
+"""Every program the READMEs tell a user to type, and every ``acme-*`` console script, is in the venv's bin/ and
+answers --help (listing its exit codes) and --version."""
+import ast
 import re
 import subprocess
 import sys
@@ -33,7 +35,16 @@ def test_the_parser_finds_what_a_reader_would_type():
     assert programs_named_in(text) == {'acme-x', 'acme-y', 'acme-z'}
 
 
-NAMED = sorted(set().union(*(programs_named_in(path.read_text()) for path in READMES)))
+def acme_console_scripts():
+    names = set()
+    for setup in (ROOT / 'src').glob('*/setup.py'):
+        for node in ast.walk(ast.parse(setup.read_text())):
+            if isinstance(node, ast.keyword) and node.arg == 'entry_points':
+                names.update(s.split('=')[0].strip() for s in ast.literal_eval(node.value)['console_scripts'])
+    return {name for name in names if name.startswith('acme-')}
+
+
+NAMED = sorted(set().union(acme_console_scripts(), *(programs_named_in(path.read_text()) for path in READMES)))
 
 
 def test_the_readmes_name_the_main_programs():

@@ -7,26 +7,27 @@ configuration (a test keeps it current). On a ROS install: ``ros2 run acme_descr
 
 Exit status: 0 written, 2 bad configuration or arguments.
 """
-import argparse
 import sys
 from pathlib import Path
+
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .config import load_description_settings, load_kinematic_model
 from .model import robot_description
 
 __all__ = ['main']
-VERSION = '0.1.0'
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-description``."""
-    parser = argparse.ArgumentParser(prog='acme-description', description=__doc__.split('\n\n')[0],
-                                     epilog='exit status: 0 written, 2 bad configuration or arguments')
+    parser = program_parser('acme-description', 'acme_description', __doc__.split('\n\n')[0],
+                            {0: 'written', 2: 'bad configuration or arguments',
+                             EXIT_BROKEN_PIPE: 'the reader closed the pipe'})
     parser.add_argument('--kinematics', type=Path, help='kinematics params file (default config/kinematics.yaml)')
     parser.add_argument('--config', type=Path, help='description params file (default config/description.yaml)')
     parser.add_argument('--prefix', help='frame prefix (default: frame_prefix of the description file)')
     parser.add_argument('-o', '--output', type=Path, help='write here instead of standard output')
-    parser.add_argument('--version', action='version', version=f'%(prog)s {VERSION}')
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     try:
         geometry, limits = load_kinematic_model(args.kinematics)

@@ -5,11 +5,12 @@ the share of the tilt-limit cone (normals leaning at most the tilt limit) it rea
 lean along x0 and y0; with ``--plot PATH`` draws both sets (the gimbal's cone, the table's fan).
 Exit status: 0 done, 2 bad arguments.
 """
-import argparse
 import math
 import sys
 
 import numpy as np
+
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .geometry import KINEMATIC_MODELS, Geometry, JointLimits
 from .surface import point_normal_reachability
@@ -73,25 +74,18 @@ def _plot(path, results, tilt_max_rad):
 
 
 def _parse(argv):
-    parser = argparse.ArgumentParser(prog='acme-reachable-normals', description=__doc__.split('\n\n')[0],
-                                     epilog='exit status: 0 done, 2 bad arguments')
+    parser = program_parser('acme-reachable-normals', 'acme_kinematics', __doc__.split('\n\n')[0],
+                            {0: 'done', 2: 'bad arguments', EXIT_BROKEN_PIPE: 'the reader closed the pipe'})
     parser.add_argument('--plot', metavar='PATH', help='write the figure (PNG) here')
     parser.add_argument('--lean-max-deg', type=float, default=16.0, help='largest lean sampled (default 16)')
-    parser.add_argument('--version', action='version', version=f'%(prog)s {_version()}')
     args = parser.parse_args(argv)
     if not 0.0 < args.lean_max_deg < 80.0:
         parser.error(f'--lean-max-deg in (0, 80) expected, got {args.lean_max_deg}')
     return args
 
 
-def _version():
-    from importlib.metadata import PackageNotFoundError, version
-    try:
-        return version('acme_kinematics')
-    except PackageNotFoundError:
-        return 'unknown'
 
-
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Print the reachable share of the tilt-limit cone per model; optionally plot."""
     args = _parse(argv)
