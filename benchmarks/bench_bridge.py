@@ -8,7 +8,10 @@ domain of its own; this process subscribes and commands like the sequencer would
 - command-to-motion latency: wall time from sending a ``move_to`` goal to the first
   ``joint_states`` that shows the joint moving (ms, median and 95th percentile), and the round
   trip of a ``drill`` (off) service call;
-- the bridge process' CPU share (% of one core) at real time and at 10 x real time.
+- the bridge process' CPU share (% of one core) at real time and at 10 x real time;
+- the bounded press: peak clamp force of a guarded press to 700 N (largest ``clamp_force``
+  sample from the goal to 0.3 s after the stop, Z held) over repeated presses with the HX711 at
+  80 Hz and at 10 Hz, as overshoot above the target (%, worst and median), and the press time.
 
 Run: ``.venv/bin/python benchmarks/bench_bridge.py [--seconds 4]``. Ends with one JSON line.
 """
@@ -29,11 +32,15 @@ NAMESPACE = '/acme_bench'
 CLOCK_TICKS_S = os.sysconf('SC_CLK_TCK')
 
 
-def start_bridge(real_time_factor):
+PRESS_TARGET_N = 700.0
+
+
+def start_bridge(real_time_factor, load_cell_rate_hz=80.0):
     return subprocess.Popen(
         [sys.executable, '-m', 'acme_hw_bridge.bridge_node', '--ros-args', '-r', f'__ns:={NAMESPACE}',
          '-r', f'/clock:={NAMESPACE}/clock', '-p', 'autostart:=true',
-         '-p', f'sim.real_time_factor:={real_time_factor}', '-p', 'sim.panel_contact_d1_m:=0.07'],
+         '-p', f'sim.real_time_factor:={real_time_factor}', '-p', 'sim.panel_contact_d1_m:=0.07',
+         '-p', f'sim.load_cell_rate_hz:={load_cell_rate_hz}'],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
@@ -57,7 +64,7 @@ class Probe:
 
     def __init__(self):
         import rclpy
-        from rclpy.action import ActionClient
+        from acme_sequencer.action_client import LockedActionClient   # rclpy's send/response race
         from rclpy.executors import SingleThreadedExecutor
         from acme_msgs_py.action import MoveTo
         from acme_msgs_py.msg import ClampForce, ToolState
@@ -71,10 +78,11 @@ class Probe:
         self.lock = threading.Lock()
         self.arrivals = {'joint_states': [], 'clamp_force': [], 'tool_state': []}
         self.latest_joints = None
+        self.forces = []          # (wall arrival, N) of every clamp_force sample
         self.joints_event = threading.Condition(self.lock)
         for topic, msg_type in (('joint_states', JointState), ('clamp_force', ClampForce), ('tool_state', ToolState)):
             self.node.create_subscription(msg_type, topic, self._keep(topic), 100)
-        self.move_client = ActionClient(self.node, MoveTo, 'move_to')
+        self.move_client = LockedActionClient(self.node, MoveTo, 'move_to')
         self.drill_client = self.node.create_client(SetBool, 'drill')
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -87,6 +95,8 @@ class Probe:
             stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
             with self.lock:
                 self.arrivals[topic].append((now, stamp))
+                if topic == 'clamp_force' and not msg.stale:
+                    self.forces.append((now, msg.force))
                 if topic == 'joint_states':
                     self.latest_joints = (now, msg)
                     self.joints_event.notify_all()
@@ -126,6 +136,25 @@ class Probe:
             raise RuntimeError('no answer from the bridge')
         return future.result()
 
+    def move_z(self, d1_target, stop_at_clamp_force=0.0):
+        goal = self.MoveTo.Goal(mode=self.MoveTo.Goal.JOINT, stop_at_clamp_force=stop_at_clamp_force,
+                                joint_target=self.JointState(name=['acme_z'], position=[d1_target]))
+        handle = self._wait_future(self.move_client.send_goal_async(goal))
+        return self._wait_future(handle.get_result_async(), timeout_s=60.0).result
+
+    def press_peak(self, target_n):
+        """Guarded press to ``target_n`` from the retracted Z: (peak clamp force N, wall s), then retract."""
+        sent = time.monotonic()
+        result = self.move_z(0.060, target_n)
+        duration = time.monotonic() - sent
+        time.sleep(0.3)
+        with self.lock:
+            peak = max(force for wall, force in self.forces if wall >= sent)
+        if not result.success:
+            raise RuntimeError(f'press failed: {result.message}')
+        self.move_z(0.076)
+        return peak, duration
+
     def motion_latency_s(self, d1_target):
         """Send a Z move; wall time until a joint_states shows Z moving; waits for the result."""
         goal = self.MoveTo.Goal(mode=self.MoveTo.Goal.JOINT,
@@ -164,9 +193,9 @@ def measure_cpu(process, seconds):
 
 
 @contextlib.contextmanager
-def running_bridge(real_time_factor):
+def running_bridge(real_time_factor, load_cell_rate_hz=80.0):
     """A bridge process at ``real_time_factor`` and a probe on it, warmed up and with counts cleared."""
-    bridge = start_bridge(real_time_factor)
+    bridge = start_bridge(real_time_factor, load_cell_rate_hz)
     probe = Probe()
     try:
         probe.wait_ready()
@@ -182,6 +211,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--seconds', type=float, default=4.0, help='measurement window per figure, s')
     parser.add_argument('--moves', type=int, default=10, help='moves for the latency figure')
+    parser.add_argument('--presses', type=int, default=8, help='guarded presses per load-cell rate')
     args = parser.parse_args()
     isolate_ros_domain()
 
@@ -193,6 +223,11 @@ def main():
     with running_bridge(10.0) as (bridge, probe):
         cpu_fast = measure_cpu(bridge, args.seconds)
         fast_rates = probe.rates()
+    presses = {}
+    for rate_hz in (80.0, 10.0):
+        # x2 sim speed: the press is sim-timed, and the wall time per press stays short.
+        with running_bridge(2.0, rate_hz) as (bridge, probe):
+            presses[rate_hz] = [probe.press_peak(PRESS_TARGET_N) for _ in range(args.presses)]
 
     latency_ms = 1e3 * np.asarray(latencies)
     round_trip_ms = 1e3 * np.asarray(round_trips)
@@ -209,6 +244,14 @@ def main():
     for topic, (rate, _) in fast_rates.items():
         print(f'    {topic:13s} {rate:7.2f} Hz')
     print(f'    bridge CPU share: {cpu_fast:.1f} % of one core')
+    overshoot = {}
+    print(f'  bounded press to {PRESS_TARGET_N:.0f} N (peak clamp_force sample; sim contact stiffness 2.77e6 N/m):')
+    for rate_hz, runs in presses.items():
+        percent = np.array([100.0 * (peak / PRESS_TARGET_N - 1.0) for peak, _ in runs])
+        wall = np.array([duration for _, duration in runs]) * 2.0   # sim s at x2
+        overshoot[rate_hz] = (float(percent.max()), float(np.median(percent)), float(np.median(wall)))
+        print(f'    HX711 {rate_hz:4.0f} Hz: overshoot worst {percent.max():.2f} %, median {np.median(percent):.2f} % '
+              f'over {len(runs)} presses (limit 5 %); press from 6 mm above contact {np.median(wall):.2f} s sim')
     print(json.dumps({
         'joint_states_rate_hz': round(rates['joint_states'][0], 2),
         'joint_states_jitter_ms': round(1e3 * rates['joint_states'][1], 3),
@@ -222,6 +265,12 @@ def main():
         'bridge_cpu_share_10x_percent': round(cpu_fast, 1),
         'joint_states_rate_10x_sim_hz': round(fast_rates['joint_states'][0], 2),
         'clamp_force_rate_10x_sim_hz': round(fast_rates['clamp_force'][0], 2),
+        'press_overshoot_80hz_worst_percent': round(overshoot[80.0][0], 2),
+        'press_overshoot_80hz_median_percent': round(overshoot[80.0][1], 2),
+        'press_overshoot_10hz_worst_percent': round(overshoot[10.0][0], 2),
+        'press_overshoot_10hz_median_percent': round(overshoot[10.0][1], 2),
+        'press_time_80hz_s': round(overshoot[80.0][2], 2),
+        'press_time_10hz_s': round(overshoot[10.0][2], 2),
     }))
 
 

@@ -36,6 +36,8 @@
       z_sync_tolerance_m: 0.001         # spread of the four Z actuators
       retracted_clearance_m: 0.002      # Z within this of d1 max counts as retracted
       drill_max_on_s: 30.0              # drill on longer = drill_timeout (dead-man); sequencer drills 5 s
+      press_overshoot_fraction: 0.04    # bounded press: a guarded descent slows so the peak stays within this
+      contact_stiffness_n_per_m: 2.77e6 # ... assuming this panel stiffness (Appendix C)
     sim:                          # acme_hw_bridge.sim.SimConfig (defaults: the thesis' figures)
       real_time_factor: 1.0       # sim seconds per wall second
       step_s: 0.0025              # physics step

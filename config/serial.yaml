@@ -36,4 +36,5 @@
         hx711_rate_hz: 80             # HX711 RATE pin: 10 or 80 samples/s
         watchdog_timeout_s: 0.25      # board: drill off and Z retracted when no SetOutputs for this long
         reply_timeout_s: 0.02         # wait for each Status
+        min_air_pressure_pa: 620000.0 # 90 psi: below it the board keeps the drill valve closed
         comm_error_tolerance: 3       # consecutive missing/corrupt replies tolerated; the next one is comm_loss

@@ -4,9 +4,11 @@ import time
 
 import pytest
 
-from acme_hw_bridge.backend import (Backend, BackendNotOpenError, FaultInjection, FaultKind, JointGoal,
+from acme_hw_bridge.backend import (Backend, BackendNotOpenError, DrillLimits, FaultInjection, FaultKind, JointGoal,
                                     MachineState, Subsystem, UnsupportedOperationError)
 from acme_hw_bridge.sim import SimBackend, SimConfig
+
+DRILL_LIMITS = DrillLimits(30.0, 600.0, 500.0, 50_000.0)   # the bridge's defaults
 
 HOME = (0.076, 0.0275, 0.2395, 0.0, 0.0)
 SPEEDS = (0.01, 0.062, 0.062, 0.5, 0.5)
@@ -117,7 +119,7 @@ def test_sim_backend_snapshot_is_consistent_and_stamped(sim):
 
 def test_sim_backend_moves_and_closes_safely(sim):
     sim.open()
-    sim.set_drill(True)
+    sim.set_drill(True, DRILL_LIMITS)
     sim.command_joints(JointGoal((0.074,) + HOME[1:], SPEEDS))
     wait_until(lambda: sim.read_state().joints.position[0] == 0.074)
     machine = sim.machine

@@ -406,7 +406,9 @@ def test_a_drill_left_on_by_a_silent_client_is_turned_off_after_drill_max_on_s(g
     assert graph.set_bool('drill', True).success
     diag = _assert_made_safe_and_latched(graph, 'drill_timeout', start)
     tool_status = next(s for s in diag.status if s.name == 'bridge: tool')
-    assert f'> drill_max_on_s {DRILL_MAX_ON_S:g} s' in tool_status.message
+    # The bridge's dead-man or the board's own on-time bound, the same limit: whichever sees it first.
+    assert f'> drill_max_on_s {DRILL_MAX_ON_S:g} s' in tool_status.message or \
+        'I/O board: drill on-time limit reached' in tool_status.message
     # Not before its time: the drill was seen on for the whole limit (sim time of the tool samples).
     on_stamps = [_stamp_s(m) for m in graph.messages('tool_state', start) if m.drill_on]
     assert max(on_stamps) - min(on_stamps) >= DRILL_MAX_ON_S - 0.1
@@ -477,7 +479,7 @@ def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path
     from acme_hw_bridge.serial.emulators.testing import emulated_machine
 
     with emulated_machine(tmp_path) as devices:
-        devices.io_board.contact_height_m = PANEL_D1_M
+        devices.io_board.set_physics(contact_height_m=PANEL_D1_M)
         params = {}
         for field in dataclasses.fields(devices.config):
             value = getattr(devices.config, field.name)

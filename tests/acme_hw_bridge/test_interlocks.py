@@ -54,9 +54,13 @@ def test_a_legal_move_becomes_a_synchronised_goal(locks):
     durations = [abs(t - q) / v for t, q, v in zip(target, HOME, goal.max_velocity) if abs(t - q) > 0]
     assert max(durations) == pytest.approx(min(durations))
     assert max(v / m for v, m in zip(goal.max_velocity, locks.config.max_velocity)) == pytest.approx(0.5)
-    # A Z descent is always guarded, at the maximum clamp force unless asked for less.
-    assert goal.stop_at_clamp_force_n == 1500.0
-    assert locks.check_move(state, target, stop_at_clamp_force_n=700.0).stop_at_clamp_force_n == 700.0
+    # A Z descent is always guarded and bounded: at most the overshoot fraction above the force, and
+    # never above the maximum clamp force (the default guard stops that much below it).
+    assert goal.stop_at_clamp_force_n == pytest.approx(1500.0 / 1.04)
+    assert goal.press_peak_force_n == pytest.approx(1500.0)
+    press = locks.check_move(state, target, stop_at_clamp_force_n=700.0)
+    assert (press.stop_at_clamp_force_n, press.press_peak_force_n) == (700.0, pytest.approx(728.0))
+    assert press.contact_stiffness_n_per_m == locks.config.contact_stiffness_n_per_m
     assert locks.check_move(state, (0.076, 0.03) + HOME[2:]).stop_at_clamp_force_n == 0.0
 
 

@@ -1,4 +1,4 @@
-"""I/O-board protocol v1: codec round trips, field ranges, CRC, and the framer's resynchronisation."""
+"""I/O-board protocol v2: codec round trips, field ranges, CRC, and the framer's resynchronisation."""
 import pytest
 from hypothesis import given, strategies as st
 
@@ -8,12 +8,17 @@ STATUS = proto.Status(seq=7, z_positions_m=(0.076, 0.0755, 0.046, 0.0),
                       load_cell_forces_n=(812.345, 800.0, -3.5, 0.0), load_cell_sample_count=65535,
                       load_cell_ages_s=(0.0123, 0.0248, 0.0373, 6.5535), vacuum_pa=(80_000.0, 79_990.0, 0.0, 12_340.0),
                       drill_valve=True, vacuum_valve=False, feed_at_end=True, z_moving=False, guard_stopped=True,
-                      fault=proto.BoardFault.WATCHDOG)
+                      fault=proto.BoardFault.WATCHDOG | proto.BoardFault.ESTOP, air_pressure_pa=702_000.0,
+                      estop_input=True, cobot_stop_input=False, configured=True,
+                      drill_inhibit=proto.DrillInhibit.FAULT)
 MESSAGES = [
-    proto.Configure(seq=1, hx711_rate_hz=80, watchdog_timeout_s=0.25),
-    proto.ConfigAck(seq=1, protocol_version=1, hx711_rate_hz=10, watchdog_timeout_s=0.25),
+    proto.Configure(seq=1, hx711_rate_hz=80, watchdog_timeout_s=0.25, min_air_pressure_pa=620_000.0),
+    proto.ConfigAck(seq=1, protocol_version=2, firmware_version=(2, 0, 1), reset_cause=proto.ResetCause.WATCHDOG,
+                    boot_count=513, hx711_rate_hz=10, watchdog_timeout_s=0.25),
     proto.SetOutputs(seq=255, z_target_m=0.046, z_speed_m_s=0.008, z_stop_at_force_n=700.0, drill_valve=True,
-                     vacuum_valve=True, clear_fault=True),
+                     vacuum_valve=True, clear_fault=True, z_peak_force_n=728.0, contact_stiffness_n_per_m=2.77e6,
+                     heartbeat=65535, drill_max_on_s=30.0, drill_min_clamp_n=600.0, drill_hold_clamp_n=500.0,
+                     drill_min_vacuum_pa=50_000.0),
     STATUS,
     proto.Nack(seq=3, reason=proto.NackReason.UNKNOWN_TYPE, refused_type=0x82),
 ]
@@ -72,11 +77,11 @@ GOOD = proto.encode(MESSAGES[2])
 @pytest.mark.parametrize('frame, error', [
     (GOOD[:5], r'expected at least 6 bytes, got 5'),
     (b'\x5a' + GOOD[1:], r'expected start of frame 0xA5, got 0x5A'),
-    (GOOD + b'\x00', r'expected 15 bytes for LEN=11, got 16'),
+    (GOOD + b'\x00', r'expected 29 bytes for LEN=25, got 30'),
     (GOOD[:-1] + bytes((GOOD[-1] ^ 0xFF,)), r'expected CRC 0x[0-9A-F]{4}, got 0x[0-9A-F]{4}'),
     (_with_crc(bytes((2, 1, 0x42))), r'expected a message type in \[1, 2, 129, 130, 143\], got 66'),
-    (_with_crc(bytes((4, 1, 0x02, 0, 0))), r'expected a 9-byte SetOutputs payload, got 2'),
-    (_with_crc(bytes((5, 1, 0x01, 40, 0xFA, 0))), r'hx711_rate_hz: expected one of \(10, 80\), got 40'),
+    (_with_crc(bytes((4, 1, 0x02, 0, 0))), r'expected a 23-byte SetOutputs payload, got 2'),
+    (_with_crc(bytes((8, 1, 0x01, 2, 40, 0xFA, 0, 0x6C, 0x02))), r'hx711_rate_hz: expected one of \(10, 80\), got 40'),
     (_with_crc(bytes((4, 1, 0x8F, 9, 0x02))), r'Nack: 9 is not a valid NackReason'),
 ], ids=['short', 'sof', 'length', 'crc', 'type', 'payload-size', 'rate', 'enum'])
 def test_decode_refuses_bad_frames(frame, error):

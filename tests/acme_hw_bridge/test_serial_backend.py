@@ -10,7 +10,8 @@ import pytest
 
 from acme_hw_bridge import backend as api
 from acme_hw_bridge.serial.dynamixel import HardwareError
-from acme_hw_bridge.serial.emulators.testing import emulated_machine, wait_until
+from acme_hw_bridge.serial.emulators.testing import (DRILL_LIMITS, emulated_machine, fed_watchdog, press_and_attach,
+                                                     wait_until)
 from acme_hw_bridge.serial.backend import SerialBackend, SerialConfig
 
 HOME = (0.076, 0.0275, 0.2395, 0.0, 0.0)
@@ -29,8 +30,17 @@ def machine(tmp_path):
 def backend(machine):
     serial_backend = SerialBackend(machine.config)
     serial_backend.open()
-    yield serial_backend
+    with fed_watchdog(serial_backend):       # what the bridge's control loop does
+        yield serial_backend
     serial_backend.close()
+
+
+@pytest.fixture
+def pressed(machine, backend):
+    """The backend with the cups attached and Z pressed to 700 N on a panel close under the nose."""
+    machine.io_board.set_physics(contact_height_m=0.072)
+    press_and_attach(backend)
+    return backend
 
 
 def goal(position, stop_at_clamp_force_n=0.0):
@@ -77,7 +87,7 @@ def test_joint_goal_moves_every_joint(backend):
 
 
 def test_guarded_press_stops_at_the_clamp_force(machine, backend):
-    machine.io_board.contact_height_m = 0.072          # a short press keeps the test fast
+    machine.io_board.set_physics(contact_height_m=0.072)          # a short press keeps the test fast
     backend.command_joints(goal((0.0,) + HOME[1:], stop_at_clamp_force_n=400.0))
     state = wait_until(lambda: (s := backend.read_state()).z_actuators.guard_stopped and s, timeout_s=5.0)
     assert state and state.load_cell.force_n >= 400.0
@@ -178,9 +188,9 @@ def test_stop_motion_holds_short_of_the_target(machine, backend):
         pytest.approx(state.joints.position[1], abs=RESOLUTION[1])
 
 
-def test_close_turns_the_drill_off(machine, backend):
-    backend.set_vacuum(True)
-    backend.set_drill(True)
+def test_close_turns_the_drill_off(machine, pressed):
+    backend = pressed
+    backend.set_drill(True, DRILL_LIMITS)
     assert wait_until(lambda: machine.io_board.drill_valve)
     backend.close()
     assert not machine.io_board.drill_valve and machine.io_board.vacuum_valve
@@ -190,17 +200,21 @@ CRASHING_BRIDGE = '''
 import json, sys
 from acme_hw_bridge import backend as api
 from acme_hw_bridge.serial.backend import SerialBackend, SerialConfig
+from acme_hw_bridge.serial.emulators.testing import DRILL_LIMITS, fed_watchdog, press_and_attach
 config = SerialConfig(**json.loads(sys.argv[1]))
 backend = SerialBackend(config)
 backend.open()
-backend.command_joints(api.JointGoal((0.070, 0.2, 0.2395, 0.0, 0.0), (0.01, 0.062, 0.062, 0.5, 0.5)))
-backend.set_drill(True)
-print('running', flush=True)
-sys.stdin.read()
+with fed_watchdog(backend):
+    press_and_attach(backend)
+    backend.command_joints(api.JointGoal((0.0, 0.2, 0.2395, 0.0, 0.0), (0.01, 0.062, 0.062, 0.5, 0.5), 700.0))
+    backend.set_drill(True, DRILL_LIMITS)
+    print('running', flush=True)
+    sys.stdin.read()
 '''
 
 
 def test_a_crashed_bridge_stops_the_servos_and_drill_and_leaves_no_lock_behind(machine):
+    machine.io_board.set_physics(contact_height_m=0.072)
     config = json.dumps(dataclasses.asdict(machine.config))
     bridge = subprocess.Popen([sys.executable, '-c', CRASHING_BRIDGE, config], stdin=subprocess.PIPE,
                               stdout=subprocess.PIPE, text=True)
@@ -208,7 +222,7 @@ def test_a_crashed_bridge_stops_the_servos_and_drill_and_leaves_no_lock_behind(m
         assert bridge.stdout.readline().strip() == 'running'
         assert wait_until(lambda: machine.io_board.drill_valve and machine.dynamixel.snapshot(1)[1] > 1.0)
     finally:
-        bridge.kill()     # no close(): the bridge goes silent mid-move
+        bridge.kill()     # SIGKILL, no close(): the bridge goes silent mid-move, drilling
         bridge.wait()
     assert machine.dynamixel.servos[1].watchdog_tripped.wait(timeout=2.0)
     assert wait_until(lambda: machine.dynamixel.snapshot(1)[1] == 0.0)
@@ -300,8 +314,9 @@ def test_config_file_sets_every_parameter_and_keeps_the_code_defaults():
         {name: value for name, value in dataclasses.asdict(SerialConfig()).items() if name not in site_specific}
 
 
-def test_a_board_fault_drops_the_drill_command_so_clearing_it_does_not_restart_the_drill(machine, backend):
-    backend.set_drill(True)
+def test_a_board_fault_drops_the_drill_command_so_clearing_it_does_not_restart_the_drill(machine, pressed):
+    backend = pressed
+    backend.set_drill(True, DRILL_LIMITS)
     assert wait_until(lambda: machine.io_board.drill_valve)
     machine.io_board.set_load_cell_stuck()
     state = wait_until(lambda: (s := backend.read_state()).faults and s)
@@ -324,8 +339,9 @@ def test_diagnostics_describe_each_device_and_its_cycle_as_strings(machine, back
     assert all(isinstance(v, str) for device in details.values() for v in device.values())
 
 
-def test_drill_feed_reports_the_end_sensor(machine, backend):
-    backend.set_drill(True)
+def test_drill_feed_reports_the_end_sensor(machine, pressed):
+    backend = pressed
+    backend.set_drill(True, DRILL_LIMITS)
     state = wait_until(lambda: (s := backend.read_state()).tool.feed_at_end and s, timeout_s=5.0)
     assert state.tool.drill_on and state.tool.feed_m == 0.032      # 32 mm stroke at 20 mm/s
     backend.set_drill(False)      # the feed retracts and leaves the end sensor
@@ -352,3 +368,18 @@ def test_a_silent_servo_bus_does_not_delay_the_io_board(machine, backend):
     state = wait_until(lambda: fresh(backend, api.Subsystem.LOAD_CELL, since_s + 0.2))
     assert state and not state.is_stale(api.Subsystem.Z_ACTUATORS) and state.joints.stale
     assert backend.link_status['io_board']['total_errors'] == 0 and not machine.io_board.watchdog_tripped.is_set()
+
+
+def test_diagnostics_carry_the_boards_boot_report(machine, backend):
+    assert wait_until(lambda: backend.board_status is not None)
+    board = backend.diagnostics()['io_board']
+    assert (board['protocol_version'], board['reset_cause'], board['boot_count']) == ('2', 'power_on', '1')
+    assert board['firmware_version'].startswith('2.') and board['board_faults'] == ''
+    assert float(board['air_pressure_pa']) == pytest.approx(700e3)
+
+
+def test_a_board_reset_is_seen_and_the_board_configured_again(machine, backend):
+    machine.io_board.power_cycle()
+    state = wait_until(lambda: (s := backend.read_state()).faults and s)
+    assert [f.code for f in state.faults] == [api.FaultCode.COMM_LOSS] and 'restarted' in state.faults[0].message
+    assert wait_until(lambda: backend.board_info.boot_count == 2 and not backend.read_state().faults)

@@ -5,9 +5,11 @@ import time
 import numpy as np
 import pytest
 
-from acme_hw_bridge.backend import BackendError, FaultInjection, FaultKind, JointGoal
+from acme_hw_bridge.backend import BackendError, DrillLimits, FaultInjection, FaultKind, JointGoal
 from acme_hw_bridge.sim import SimBackend, SimConfig, SimMachine, parse_fault_spec
 from acme_hw_bridge.sim.axes import advance_axes
+
+DRILL_LIMITS = DrillLimits(30.0, 600.0, 500.0, 50_000.0)   # the bridge's defaults
 
 HOME = (0.076, 0.0275, 0.2395, 0.0, 0.0)
 FAST = (0.010, 0.062, 0.062, 1.0, 1.0)
@@ -121,7 +123,7 @@ def test_load_cell_samples_at_the_hx711_rate_with_its_noise(rate_hz):
 
 def test_drilling_adds_thrust_and_the_spindle_tone(machine):
     machine = SimMachine(SimConfig(load_cell_noise_n=0.0, spindle_force_amplitude_n=20.0, drill_thrust_n=150.0))
-    machine.set_drill(True)
+    machine.set_drill(True, DRILL_LIMITS)
     run(machine, 0.5)
     machine.drain_force_samples()
     run(machine, 2.0)   # the bit is in the air: tone only
@@ -137,7 +139,7 @@ def test_drilling_adds_thrust_and_the_spindle_tone(machine):
 
 
 def test_drill_feed_reaches_the_end_of_its_stroke_in_5_s_and_retracts(machine):
-    machine.set_drill(True)
+    machine.set_drill(True, DRILL_LIMITS)
     assert not run(machine, 4.9).tool.feed_at_end
     state = run(machine, 0.2)
     assert state.tool.feed_at_end and state.tool.feed_m == pytest.approx(0.032)
@@ -215,7 +217,7 @@ def test_comm_loss_freezes_stale_refuses_and_the_watchdog_makes_safe():
     machine.set_vacuum(True)
     machine.command_joints(goal(d1=0.06, stop_at=700.0))
     run(machine, 1.5)
-    machine.set_drill(True)
+    machine.set_drill(True, DRILL_LIMITS)
     machine.drain_force_samples()
     machine.inject_fault(FaultInjection(FaultKind.COMM_LOSS, start_s=machine.time_s))
     frozen = run(machine, 1.0)
@@ -223,7 +225,7 @@ def test_comm_loss_freezes_stale_refuses_and_the_watchdog_makes_safe():
     assert 'comm_loss' in [f.code.value for f in frozen.faults]
     assert machine.drain_force_samples() == []
     with pytest.raises(BackendError, match='communication lost'):
-        machine.set_drill(True)
+        machine.set_drill(True, DRILL_LIMITS)
     truth = machine.ground_truth()
     assert not truth.tool.drill_on and truth.joints.position[0] == pytest.approx(0.076)
     assert truth.vacuum.valve_open
@@ -277,3 +279,25 @@ def test_backend_runs_sim_time_at_the_real_time_factor():
     # Never ahead of the factor; behind it only by what a loaded host stalls (sim time then pauses).
     assert 2.0 < factor <= 4.0 * 1.05
     assert not backend.is_open
+
+
+@pytest.mark.parametrize('rate_hz', [80.0, 10.0])
+def test_bounded_press_overshoots_less_than_5_percent_at_either_load_cell_rate(rate_hz):
+    from acme_hw_bridge.interlocks import InterlockConfig, Interlocks
+    peaks = []
+    for offset in range(3):     # contact at different phases of the HX711 sample grid
+        machine = SimMachine(SimConfig(load_cell_rate_hz=rate_hz, panel_contact_d1_m=0.070 - 0.00031 * offset,
+                                       seed=offset))
+        interlocks = Interlocks(InterlockConfig(), rate_hz)
+        state = machine.read_state()
+        interlocks.update(state, machine.drain_force_samples(), machine.time_s)
+        machine.command_joints(interlocks.check_move(state, (0.060,) + state.joints.position[1:], 1.0, 700.0))
+        peak, stopped_at = 0.0, None
+        while stopped_at is None or machine.time_s < stopped_at + 0.3:
+            machine.step(0.0025)
+            peak = max(peak, machine.true_clamp_force_n)
+            if stopped_at is None and machine.read_state().z_actuators.guard_stopped:
+                stopped_at = machine.time_s
+            assert machine.time_s < 10.0, 'press did not stop'
+        peaks.append(peak)
+    assert 700.0 <= min(peaks) and max(peaks) <= 700.0 * 1.05

@@ -53,7 +53,7 @@ __all__ = [
     'CUP_NAMES', 'CUP_COUNT', 'JOINT_COUNT', 'Z_ACTUATOR_COUNT',
     'Subsystem', 'FaultCode', 'FaultKind',
     'JointSample', 'ZActuatorSample', 'ForceSample', 'VacuumSample', 'ToolSample', 'Fault',
-    'MachineState', 'JointGoal', 'FaultInjection',
+    'MachineState', 'JointGoal', 'DrillLimits', 'FaultInjection',
     'Backend', 'BackendError', 'BackendNotOpenError', 'UnsupportedOperationError',
 ]
 
@@ -85,6 +85,9 @@ class FaultCode(enum.Enum):
     CLAMP_LOST = 'clamp_lost'                # clamp force fell below the threshold while drilling
     DRILL_TIMEOUT = 'drill_timeout'          # the drill stayed on longer than drill_max_on_s
     CONTACT_WHILE_MOVING = 'contact_while_moving'   # the nose met something during X-Y or tilt motion
+    EMERGENCY_STOP = 'emergency_stop'        # the emergency-stop input (board: drill off, Z stopped, latched)
+    COBOT_STOP = 'cobot_stop'                # the cobot safety input (UR safety output through the relay)
+    AIR_PRESSURE = 'air_pressure'            # supply air below the minimum the drill and Venturi need
     COMM_LOSS = 'comm_loss'                  # a bus / port / device stopped answering
     BACKEND_ERROR = 'backend_error'          # anything else the backend could not do
 
@@ -312,11 +315,20 @@ class JointGoal:
     stop_at_clamp_force_n : float
         N; > 0 makes the Z part of the move guarded: Z stops (and holds) at the first load-cell
         sample >= this force. 0 = not guarded.
+    press_peak_force_n : float
+        N; > 0 bounds a guarded descent: at every load-cell sample the Z speed towards the panel
+        is limited so that the force at the next sample, plus the braking after it, stays at or
+        below this (``io_board_firmware.press_speed_limit``; the board does it on the machine).
+        0 = not bounded (full speed until the guard stops Z).
+    contact_stiffness_n_per_m : float
+        N/m; the panel contact stiffness that bound assumes (> 0 when ``press_peak_force_n`` is).
     """
 
     position: tuple[float, ...]
     max_velocity: tuple[float, ...]
     stop_at_clamp_force_n: float = 0.0
+    press_peak_force_n: float = 0.0
+    contact_stiffness_n_per_m: float = 0.0
 
     def __post_init__(self):
         for name in ('position', 'max_velocity'):
@@ -330,6 +342,38 @@ class JointGoal:
         if not (math.isfinite(self.stop_at_clamp_force_n) and self.stop_at_clamp_force_n >= 0.0):
             raise ValueError('JointGoal.stop_at_clamp_force_n: expected a finite force >= 0 N, '
                              f'got {self.stop_at_clamp_force_n}')
+        if self.press_peak_force_n and not (math.isfinite(self.press_peak_force_n) and math.isfinite(
+                self.contact_stiffness_n_per_m) and self.contact_stiffness_n_per_m > 0.0
+                and self.press_peak_force_n >= self.stop_at_clamp_force_n > 0.0):
+            raise ValueError('JointGoal.press_peak_force_n: expected >= stop_at_clamp_force_n > 0 with a '
+                             f'contact_stiffness_n_per_m > 0, got {self.press_peak_force_n} N, '
+                             f'{self.stop_at_clamp_force_n} N, {self.contact_stiffness_n_per_m} N/m')
+
+
+@dataclass(frozen=True)
+class DrillLimits:
+    """What a drill-on command may do, carried with it: the I/O board enforces these itself.
+
+    Attributes
+    ----------
+    max_on_s : float
+        Longest the drill may stay on, s (> 0): after it the board turns it off (``drill_timeout``).
+    min_clamp_force_n : float
+        Clamp force needed to turn the drill on, N.
+    hold_clamp_force_n : float
+        Clamp force below which a running drill is turned off (``clamp_lost``), N.
+    min_vacuum_pa : float
+        Vacuum every cup needs for the drill to turn on, Pa.
+    """
+
+    max_on_s: float
+    min_clamp_force_n: float
+    hold_clamp_force_n: float
+    min_vacuum_pa: float
+
+    def __post_init__(self):
+        if not (math.isfinite(self.max_on_s) and self.max_on_s > 0.0):
+            raise ValueError(f'DrillLimits.max_on_s: expected a time > 0 s, got {self.max_on_s}')
 
 
 @dataclass(frozen=True)
@@ -451,8 +495,22 @@ class Backend(abc.ABC):
         """Open (True) or close (False) the vacuum generator solenoid valve."""
 
     @abc.abstractmethod
-    def set_drill(self, on: bool) -> None:
-        """Drill solenoid on (True: spindle and auto-feed run) or off (feed retracts)."""
+    def set_drill(self, on: bool, limits: DrillLimits | None = None) -> None:
+        """Drill solenoid on (True: spindle and auto-feed run, within ``limits``) or off (feed retracts).
+
+        Raises
+        ------
+        ValueError
+            On without limits.
+        """
+
+    def feed_watchdog(self) -> None:
+        """Called by the bridge's control loop at every tick, and by nothing else.
+
+        The device watchdog is fed only while these calls keep coming: a dead or hung control
+        loop (whatever the backend's own threads still do) leaves the drill off and Z retracted
+        after the watchdog timeout. The default does nothing.
+        """
 
     def diagnostics(self) -> dict[str, dict[str, str]]:
         """Per-device details for ``/diagnostics``: device name -> {key: value} (strings).

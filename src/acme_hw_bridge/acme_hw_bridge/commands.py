@@ -75,7 +75,7 @@ class CommandInterfaces:
                     c.interlocks.check_drill(state, True)
                 elif c.backend is None:
                     raise CommandRefusedError('bridge is not configured: no backend')
-                c.backend.set_drill(request.data)
+                c.backend.set_drill(request.data, c.interlocks.drill_limits() if request.data else None)
             except (CommandRefusedError, BackendError) as exc:
                 return self._refuse(response, 'drill', exc)
         response.success, response.message = True, f'drill {"on" if request.data else "off"}'

@@ -142,6 +142,7 @@ class ControlLoop:
             except BackendError as exc:
                 self._backend_failed(exc)
                 return False
+            backend.feed_watchdog()      # only this loop feeds it: a hung loop trips the device watchdog
             self.state, self.now_s = state, now
             for fault in interlocks.update(state, samples, now):
                 self._react_to_fault(fault)
@@ -216,6 +217,7 @@ class ControlLoop:
                     state, now = self.backend.read_state(), self.backend.now_s()
                 except BackendError:
                     break
+                self.backend.feed_watchdog()
                 self._finish_brake(state, now)
                 if self._brake_since_s is None and state.joints.position[0] >= \
                         self.interlocks.config.limits.d1_max_m - 1e-4:

@@ -8,7 +8,9 @@ Whoever sends a command, it passes here before it reaches the backend:
 - no X-Y or tilt motion while the nose is pressed onto the panel (refused when commanded, and a
   ``contact_while_moving`` fault when contact appears during such a motion), and no motion at all
   while the drill runs;
-- every move that lowers Z is guarded at the maximum clamp force at least;
+- every move that lowers Z is guarded at the maximum clamp force at least, and every guarded
+  descent is bounded: it slows near the force so that the peak stays within
+  ``press_overshoot_fraction`` of it and never above the maximum clamp force;
 - the drill only while every cup is attached, the clamp force is at or above the threshold on a
   trustworthy load cell, and no fault is latched;
 - the vacuum cannot be released while the nose is pressed or the drill runs;
@@ -37,7 +39,7 @@ import numpy as np
 
 import acme_kinematics as ak
 
-from .backend import (CUP_NAMES, JOINT_COUNT, Fault, FaultCode, ForceSample, JointGoal,
+from .backend import (CUP_NAMES, JOINT_COUNT, DrillLimits, Fault, FaultCode, ForceSample, JointGoal,
                       MachineState, Subsystem)
 
 __all__ = ['InterlockConfig', 'Interlocks', 'CommandRefusedError', 'SubsystemHealth',
@@ -96,6 +98,13 @@ class InterlockConfig:
     drill_max_on_s : float
         Longest the drill may stay on before ``drill_timeout``, s of backend time. Default 30 s:
         well above the sequencer's 5 s drill time and its 15 s feed-sensor timeout.
+    press_overshoot_fraction : float
+        Bounded press: the guarded descent slows near the force so that one load-cell sample's
+        travel plus the stop adds at most this fraction of the target. Default 0.04: within the
+        5 % the press must hold, the rest left to noise and a stiffer spot of the panel.
+    contact_stiffness_n_per_m : float
+        Panel contact stiffness the bounded press assumes, N/m (Appendix C: 2.77e6); a stiffer
+        panel overshoots in proportion.
     """
 
     limits: ak.JointLimits = field(default_factory=ak.JointLimits)
@@ -112,6 +121,8 @@ class InterlockConfig:
     z_sync_tolerance_m: float = 0.001
     retracted_clearance_m: float = 0.002
     drill_max_on_s: float = 30.0
+    press_overshoot_fraction: float = 0.04
+    contact_stiffness_n_per_m: float = 2.77e6
 
     def __post_init__(self):
         if len(self.max_velocity) != JOINT_COUNT or not all(
@@ -119,7 +130,8 @@ class InterlockConfig:
             raise ValueError(f'max_velocity: expected {JOINT_COUNT} speeds > 0, got {self.max_velocity}')
         for name in ('clamp_force_threshold_n', 'max_clamp_force_n', 'contact_force_n',
                      'attach_threshold_pa', 'state_timeout_s', 'noise_limit_n',
-                     'z_sync_tolerance_m', 'retracted_clearance_m', 'drill_max_on_s'):
+                     'z_sync_tolerance_m', 'retracted_clearance_m', 'drill_max_on_s',
+                     'press_overshoot_fraction', 'contact_stiffness_n_per_m'):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
                 raise ValueError(f'{name}: expected a finite value > 0, got {value!r}')
@@ -376,7 +388,13 @@ class Interlocks:
         scale = speed_scale or 1.0
         speeds = synchronised_velocities(current, target, [scale * v for v in c.max_velocity])
         guard = stop_at_clamp_force_n if stop_at_clamp_force_n > 0.0 else (c.max_clamp_force_n if lowers_z else 0.0)
-        return JointGoal(target, speeds, guard)
+        if guard <= 0.0:
+            return JointGoal(target, speeds)
+        # Bounded press: the peak stays within the overshoot fraction and never above the maximum
+        # (a guard near the maximum stops that much earlier).
+        guard = min(guard, c.max_clamp_force_n / (1.0 + c.press_overshoot_fraction))
+        peak = min(guard * (1.0 + c.press_overshoot_fraction), c.max_clamp_force_n)
+        return JointGoal(target, speeds, guard, peak, c.contact_stiffness_n_per_m)
 
     def check_drill(self, state: MachineState, on: bool) -> None:
         """Refuse the drill unless attached, clamped on a trustworthy load cell, and fault-free."""
@@ -395,6 +413,12 @@ class Interlocks:
         if state.load_cell.force_n < self.config.clamp_force_threshold_n:
             raise CommandRefusedError(f'drill refused: clamp force {state.load_cell.force_n:.0f} N below the '
                                       f'threshold {self.config.clamp_force_threshold_n:.0f} N')
+
+    def drill_limits(self) -> DrillLimits:
+        """The bounds a drill-on command carries to the device (the I/O board enforces them itself)."""
+        c = self.config
+        return DrillLimits(c.drill_max_on_s, c.clamp_force_threshold_n, c.clamp_force_threshold_n - c.clamp_hysteresis_n,
+                           c.attach_threshold_pa)
 
     def check_vacuum(self, state: MachineState, on: bool) -> None:
         """Refuse releasing the vacuum while the drill runs or the nose is pressed."""

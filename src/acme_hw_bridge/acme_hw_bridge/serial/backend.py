@@ -46,13 +46,24 @@ _SAMPLE_FIELDS = {api.Subsystem.SERVOS: 'joints', api.Subsystem.Z_ACTUATORS: 'z_
                   api.Subsystem.LOAD_CELL: 'load_cell', api.Subsystem.VACUUM: 'vacuum', api.Subsystem.TOOL: 'tool'}
 _BOARD_FAULTS = {
     proto.BoardFault.WATCHDOG: (api.FaultCode.COMM_LOSS, api.Subsystem.Z_ACTUATORS,
-                                'I/O board watchdog tripped: drill off, Z retracted'),
+                                'I/O board watchdog tripped (no SetOutputs, or the control loop stood still): '
+                                'drill off, Z retracted'),
     proto.BoardFault.Z_SYNC: (api.FaultCode.Z_OUT_OF_SYNC, api.Subsystem.Z_ACTUATORS,
                               'I/O board: Z actuators out of sync'),
     proto.BoardFault.LOAD_CELL: (api.FaultCode.LOAD_CELL_STALE, api.Subsystem.LOAD_CELL,
                                  'I/O board: HX711 not converting'),
     proto.BoardFault.Z_OVERLOAD: (api.FaultCode.BACKEND_ERROR, api.Subsystem.Z_ACTUATORS,
                                   'I/O board: Z actuator current limit'),
+    proto.BoardFault.ESTOP: (api.FaultCode.EMERGENCY_STOP, api.Subsystem.TOOL,
+                             'I/O board: emergency stop: drill off, Z stopped (release it, then home)'),
+    proto.BoardFault.COBOT_STOP: (api.FaultCode.COBOT_STOP, api.Subsystem.TOOL,
+                                  'I/O board: cobot safety stop: drill off, Z stopped (released, then home)'),
+    proto.BoardFault.AIR_PRESSURE: (api.FaultCode.AIR_PRESSURE, api.Subsystem.TOOL,
+                                    'I/O board: air pressure fell below its minimum while drilling'),
+    proto.BoardFault.DRILL_TIMEOUT: (api.FaultCode.DRILL_TIMEOUT, api.Subsystem.TOOL,
+                                     'I/O board: drill on-time limit reached, drill turned off'),
+    proto.BoardFault.CLAMP_LOST: (api.FaultCode.CLAMP_LOST, api.Subsystem.LOAD_CELL,
+                                  'I/O board: clamp force fell below the hold minimum while drilling'),
 }
 
 
@@ -167,7 +178,7 @@ class SerialBackend(api.Backend):
         with self._lock:
             self._servo_goals = servo_goals
             self._z_command = (z_target_m, min(goal.max_velocity[0], self.config.z_max_speed_m_s),
-                               goal.stop_at_clamp_force_n)
+                               goal.stop_at_clamp_force_n, goal.press_peak_force_n, goal.contact_stiffness_n_per_m)
 
     def stop_motion(self):
         """Goals := where each joint stops at its acceleration limit, from the latest measurement."""
@@ -184,17 +195,26 @@ class SerialBackend(api.Backend):
                     goals[joint.servo_id] = (joint.to_shaft(stop_at), speed)
                 self._servo_goals = goals
             if self._board_measured is not None:
-                self._z_command = (self._board_measured[0], self._z_command[1], 0.0)
+                self._z_command = (self._board_measured[0], self._z_command[1], 0.0, 0.0, 0.0)
 
     def set_vacuum(self, on):
         self._require_open()
         with self._lock:
             self._vacuum_on = bool(on)
 
-    def set_drill(self, on):
+    def set_drill(self, on, limits=None):
+        """Drill on within ``limits`` (sent with every SetOutputs: the board enforces them) or off."""
         self._require_open()
+        if on and limits is None:
+            raise ValueError('set_drill: drill on needs its DrillLimits')
         with self._lock:
             self._drill_on = bool(on)
+            self._drill_limits = limits if on else None
+
+    def feed_watchdog(self):
+        """Advance the heartbeat every SetOutputs carries: the board's watchdog is fed only while it moves."""
+        with self._lock:
+            self._heartbeat = (self._heartbeat + 1) & 0xFFFF
 
     def clear_faults(self):
         """Reboot servos with a hardware error (torque back on where they stand), clear board faults,
@@ -275,7 +295,6 @@ class SerialBackend(api.Backend):
         link = self._board_link
         with self._lock:
             clear, link.clear_requested = link.clear_requested, False
-            z_command, outputs = self._z_command, (self._drill_on, self._vacuum_on)
         if clear:
             with self._lock:
                 link.tolerance.reset()
@@ -283,12 +302,20 @@ class SerialBackend(api.Backend):
         if not link.ensure_connected(self._connect_board):
             self._mark_stale(link)
             return
-        z_target_m, z_speed_m_s, stop_force_n = z_command
-        request = proto.SetOutputs(self._io.next_seq(), z_target_m, z_speed_m_s, stop_force_n,
-                                   drill_valve=outputs[0], vacuum_valve=outputs[1], clear_fault=clear)
+        with self._lock:
+            request = self._outputs(clear_fault=clear)
         try:
             status = self._io.transact(request)
-        except (IoBoardTimeout, IoBoardRefused) as error:
+        except IoBoardRefused as error:
+            if error.reason is not proto.NackReason.NOT_CONFIGURED:
+                self._transaction_failed(link, str(error))
+                return
+            # The board restarted (power, brown-out, its own watchdog): configure it again.
+            self._mark_stale(link)
+            self._raise_comm_loss(link, 'the board restarted (it answers "not configured"); configuring it again')
+            link.disconnect()
+            return
+        except IoBoardTimeout as error:
             self._transaction_failed(link, str(error))
             return
         except _PORT_ERRORS as error:
@@ -330,10 +357,10 @@ class SerialBackend(api.Backend):
             if status.fault != proto.BoardFault.NONE:
                 self._drill_on = False      # the board closed the drill valve: clearing the fault must not reopen it
             self._faults.pop(('comm', self._board_link.name), None)
-            for fault in proto.BoardFault:
+            self.board_status = status
+            for fault, (code, subsystem, message) in _BOARD_FAULTS.items():
                 key = ('board', fault)
-                if fault == status.fault and fault != proto.BoardFault.NONE:
-                    code, subsystem, message = _BOARD_FAULTS[fault]
+                if fault in status.fault:
                     if key not in self._faults:
                         self._faults[key] = api.Fault(code, subsystem, 'io_board', message, stamp)
                 else:
@@ -352,6 +379,19 @@ class SerialBackend(api.Backend):
                                    (self._state.load_cell.force_n,) + efforts, min(servo_stamp, board_stamp),
                                    stale=self._servo_link.stale or self._board_link.stale))
 
+    def _outputs(self, clear_fault=False, z_command=None):
+        """The SetOutputs of the current commands (lock held): Z, valves, drill bounds, heartbeat."""
+        target_m, speed_m_s, guard_n, peak_n, stiffness = z_command or self._z_command
+        limits = self._drill_limits if self._drill_on else None
+        return proto.SetOutputs(
+            self._io.next_seq(), target_m, speed_m_s, guard_n, drill_valve=limits is not None,
+            vacuum_valve=self._vacuum_on, clear_fault=clear_fault, z_peak_force_n=peak_n,
+            contact_stiffness_n_per_m=stiffness, heartbeat=self._heartbeat,
+            drill_max_on_s=limits.max_on_s if limits else 0.0,
+            drill_min_clamp_n=limits.min_clamp_force_n if limits else 0.0,
+            drill_hold_clamp_n=limits.hold_clamp_force_n if limits else 0.0,
+            drill_min_vacuum_pa=limits.min_vacuum_pa if limits else 0.0)
+
     # -- connection management --------------------------------------------------------------
     def _connect_servos(self, link):
         link.open_port(self.config.dynamixel_port, self.config.dynamixel_baud_rate, self.config.lock_dir)
@@ -367,19 +407,26 @@ class SerialBackend(api.Backend):
     def _connect_board(self, link):
         link.open_port(self.config.io_board_port, self.config.io_board_baud_rate, self.config.lock_dir)
         self._io = IoBoardLink(link.port.serial, self.config.io_board_reply_timeout_s)
-        ack = self._io.transact(proto.Configure(self._io.next_seq(), self.config.io_board_hx711_rate_hz,
-                                                self.config.io_board_watchdog_timeout_s))
+        try:
+            ack = self._io.transact(proto.Configure(self._io.next_seq(), self.config.io_board_hx711_rate_hz,
+                                                    self.config.io_board_watchdog_timeout_s,
+                                                    self.config.io_board_min_air_pressure_pa))
+        except IoBoardRefused as error:
+            raise ValueError(f'I/O board refused the version handshake (host speaks protocol '
+                             f'{proto.PROTOCOL_VERSION}): {error}') from None
         if ack.protocol_version != proto.PROTOCOL_VERSION:
             raise ValueError(f'I/O board: expected protocol version {proto.PROTOCOL_VERSION}, '
                              f'got {ack.protocol_version}')
-        status = self._io.transact(proto.SetOutputs(self._io.next_seq(), self.config.z_stroke_m, 0.0, 0.0,
-                                                    drill_valve=False, vacuum_valve=self._vacuum_on))
+        self.board_info = ack
+        with self._lock:
+            self._drill_on = False
+            request = self._outputs(z_command=(self.config.z_stroke_m, 0.0, 0.0, 0.0, 0.0))
+        status = self._io.transact(request)
         with self._lock:
             # Hold Z where it is; if the board tripped its watchdog it is retracting: keep retracting.
             hold_m = self.config.z_stroke_m if status.fault != proto.BoardFault.NONE else \
                 sum(status.z_positions_m) / len(status.z_positions_m)
-            self._z_command = (hold_m, self.config.z_max_speed_m_s, 0.0)
-            self._drill_on = False
+            self._z_command = (hold_m, self.config.z_max_speed_m_s, 0.0, 0.0, 0.0)
             # The board may have restarted its sample counter: take its newest sample as the next one.
             self._load_cell_count = None
         self._take_status(status, self._io.reply_received_s)
@@ -470,8 +517,10 @@ class SerialBackend(api.Backend):
         try:
             if link is self._board_link:
                 d1 = self._board_measured[0] if self._board_measured else self.config.z_stroke_m
-                self._io.transact(proto.SetOutputs(self._io.next_seq(), d1, self.config.z_max_speed_m_s, 0.0,
-                                                   drill_valve=False, vacuum_valve=self._vacuum_on))
+                with self._lock:
+                    self._drill_on = False
+                    request = self._outputs(z_command=(d1, self.config.z_max_speed_m_s, 0.0, 0.0, 0.0))
+                self._io.transact(request)
             elif self._servo_measured is not None:
                 self._bus.write_goals({joint.servo_id: (joint.to_shaft(position), 1.0)
                                        for joint, position in zip(self._joints, self._servo_measured[0])})
@@ -490,8 +539,12 @@ class SerialBackend(api.Backend):
             tool=api.ToolSample(False, math.nan, False, 0.0, stale=True))
         self._faults = {}
         self._servo_goals = {}
-        self._z_command = (self.config.z_stroke_m, self.config.z_max_speed_m_s, 0.0)
+        self._z_command = (self.config.z_stroke_m, self.config.z_max_speed_m_s, 0.0, 0.0, 0.0)
         self._drill_on = self._vacuum_on = False
+        self._drill_limits = None
+        self._heartbeat = 0
+        self.board_info = None       # the board's ConfigAck: versions, reset cause, boot count
+        self.board_status = None     # its latest Status
         self._servo_measured = self._board_measured = None
         self._load_cell_count = None
         self._load_cell_seq = 0
@@ -532,7 +585,17 @@ class SerialBackend(api.Backend):
                               cycle_p99_ms=f'{durations_ms[int(0.99 * (len(durations_ms) - 1))]:.2f}',
                               cycle_max_ms=f'{durations_ms[-1]:.2f}')
             details[link.name] = values
-        details['io_board']['load_cell_samples_lost'] = str(self.load_cell_samples_lost)
+        board = details['io_board']
+        board['load_cell_samples_lost'] = str(self.load_cell_samples_lost)
+        info, status = self.board_info, self.board_status
+        if info is not None:
+            board.update(protocol_version=str(info.protocol_version),
+                         firmware_version='.'.join(str(v) for v in info.firmware_version),
+                         reset_cause=info.reset_cause.name.lower(), boot_count=str(info.boot_count))
+        if status is not None:
+            board.update(board_faults=', '.join(f.name.lower() for f in proto.BoardFault if f and f in status.fault),
+                         air_pressure_pa=f'{status.air_pressure_pa:.0f}', drill_inhibit=status.drill_inhibit.name.lower(),
+                         estop_input=_text(status.estop_input), cobot_stop_input=_text(status.cobot_stop_input))
         return details
 
     def cycle_durations_s(self, device):

@@ -39,6 +39,7 @@ class SerialConfig:
     io_board_hx711_rate_hz: int = 80
     io_board_watchdog_timeout_s: float = 0.25
     io_board_reply_timeout_s: float = 0.02
+    io_board_min_air_pressure_pa: float = 620e3        # 90 psi: the drill and the Venturi need at least this
     io_board_comm_error_tolerance: int = 3
     z_stroke_m: float = 0.076
     z_max_speed_m_s: float = 0.010
@@ -57,7 +58,8 @@ class SerialConfig:
                 raise ValueError(f'{_param(name)}: expected {len(SERVO_JOINTS)} values {SERVO_JOINTS}, got {value}')
         if len(set(self.dynamixel_servo_ids)) != len(self.dynamixel_servo_ids):
             raise ValueError(f'{_param("dynamixel_servo_ids")}: expected distinct IDs, got {self.dynamixel_servo_ids}')
-        positive = ('dynamixel_pulley_radius_m', 'dynamixel_latency_s', 'io_board_reply_timeout_s', 'z_stroke_m',
+        positive = ('dynamixel_pulley_radius_m', 'dynamixel_latency_s', 'io_board_reply_timeout_s',
+                    'io_board_min_air_pressure_pa', 'z_stroke_m',
                     'z_max_speed_m_s', 'cycle_period_s', 'reconnect_initial_s', 'open_timeout_s')
         for name in positive:
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):

@@ -18,7 +18,11 @@ class IoBoardTimeout(TimeoutError):
 
 
 class IoBoardRefused(ValueError):
-    """The board answered a request with a Nack."""
+    """The board answered a request with a Nack; ``reason`` is its `NackReason`."""
+
+    def __init__(self, message, reason=None):
+        super().__init__(message)
+        self.reason = reason
 
 
 class IoBoardLink:
@@ -72,6 +76,7 @@ class IoBoardLink:
                 if reply.seq != request.seq:
                     continue
                 if isinstance(reply, proto.Nack):
-                    raise IoBoardRefused(f'I/O board refused {type(request).__name__}: {reply.reason.name}')
+                    raise IoBoardRefused(f'I/O board refused {type(request).__name__}: {reply.reason.name}',
+                                         reply.reason)
                 self.reply_received_s = time.time()
                 return reply

@@ -14,7 +14,7 @@ import time
 from collections.abc import Mapping
 from typing import Any
 
-from ..backend import (Backend, BackendNotOpenError, FaultInjection, ForceSample, JointGoal,
+from ..backend import (Backend, BackendNotOpenError, DrillLimits, FaultInjection, ForceSample, JointGoal,
                        MachineState)
 from .config import SimConfig
 from .plant import SimMachine
@@ -116,8 +116,8 @@ class SimBackend(Backend):
     def set_vacuum(self, on: bool) -> None:
         self._call('set_vacuum', on)
 
-    def set_drill(self, on: bool) -> None:
-        self._call('set_drill', on)
+    def set_drill(self, on: bool, limits: DrillLimits | None = None) -> None:
+        self._call('set_drill', on, limits)
 
     def clear_faults(self) -> None:
         self._call('clear_faults')

@@ -30,9 +30,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..backend import (CUP_NAMES, JOINT_COUNT, BackendError, Fault, FaultCode, FaultInjection,
+from ..backend import (CUP_NAMES, JOINT_COUNT, BackendError, DrillLimits, Fault, FaultCode, FaultInjection,
                        FaultKind, ForceSample, JointGoal, JointSample, MachineState, Subsystem,
                        ToolSample, VacuumSample, ZActuatorSample)
+from ..io_board_firmware import press_speed_limit
 from .axes import advance_axes, stop_distance
 from .config import SimConfig
 
@@ -84,12 +85,16 @@ class SimMachine:
         self._z_target = self._z_pos.copy()
         self._guard_force_n = 0.0
         self._guard_stopped = False
+        self._press_peak_n = 0.0
+        self._press_stiffness = 0.0
+        self._z_goal_speed = c.z_speed_m_s
         # Vacuum, drill.
         self._vacuum = np.zeros(4)
         self._valve_open = False
         self._extra_leak = np.zeros(4)
         self._seal_lost = np.zeros(4, dtype=bool)
         self._drill_on = False
+        self._drill_off_at_s = math.inf
         self._feed = 0.0
         # Load cell.
         self._lc_period = 1.0 / c.load_cell_rate_hz
@@ -146,9 +151,11 @@ class SimMachine:
         self._servo_target = np.array([la, lb, tb, ta])
         self._servo_speed = np.minimum(np.asarray(goal.max_velocity[1:]), self._servo_hw_speed)
         self._z_goal = float(d1)
-        self._z_speed = min(goal.max_velocity[0], self.config.z_speed_m_s)
+        self._z_goal_speed = self._z_speed = min(goal.max_velocity[0], self.config.z_speed_m_s)
         self._guard_force_n = goal.stop_at_clamp_force_n
         self._guard_stopped = False
+        self._press_peak_n, self._press_stiffness = goal.press_peak_force_n, goal.contact_stiffness_n_per_m
+        self._bound_press(self._lc_latest.force_n)
         self._update_z_target()
 
     def stop_motion(self) -> None:
@@ -161,9 +168,13 @@ class SimMachine:
         self._refuse_when_silent('set_vacuum')
         self._valve_open = bool(on)
 
-    def set_drill(self, on: bool) -> None:
-        """Drill solenoid on or off."""
+    def set_drill(self, on: bool, limits: DrillLimits | None = None) -> None:
+        """Drill solenoid on (within ``limits``: the board's on-time bound) or off."""
         self._refuse_when_silent('set_drill')
+        if on and limits is None:
+            raise ValueError('set_drill: drill on needs its DrillLimits')
+        if on and not self._drill_on:
+            self._drill_off_at_s = self._t + limits.max_on_s
         self._drill_on = bool(on)
 
     def clear_faults(self) -> None:
@@ -171,7 +182,7 @@ class SimMachine:
         self._refuse_when_silent('clear_faults')
         self._servo_target[self._servo_torque_off] = self._servo_pos[self._servo_torque_off]
         self._servo_torque_off[:] = False
-        for key in [k for k in self._hw_faults if k[0] is FaultCode.SERVO_FAULT]:
+        for key in [k for k in self._hw_faults if k[0] in (FaultCode.SERVO_FAULT, FaultCode.DRILL_TIMEOUT)]:
             del self._hw_faults[key]
 
     def inject_fault(self, injection: FaultInjection) -> None:
@@ -236,6 +247,7 @@ class SimMachine:
         self._servo_target = self._servo_pos + stop_distance(self._servo_vel, self._servo_accel)
         self._z_goal = float(np.mean(self._z_pos + stop_distance(self._z_vel, self.config.z_accel_m_s2)))
         self._guard_force_n = 0.0
+        self._z_goal_speed = self._z_speed = self.config.z_speed_m_s   # no press bound left behind
         self._update_z_target()
 
     def _update_z_target(self) -> None:
@@ -279,6 +291,12 @@ class SimMachine:
 
     def _step_drill(self, dt: float) -> None:
         c = self.config
+        if self._drill_on and self._t >= self._drill_off_at_s:
+            # The board's own on-time bound, whatever the host does.
+            self._drill_on = False
+            self._hw_faults[(FaultCode.DRILL_TIMEOUT, 'drill')] = Fault(
+                FaultCode.DRILL_TIMEOUT, Subsystem.TOOL, 'drill',
+                'I/O board: drill on-time limit reached, drill turned off', self._t)
         if self._drill_on:
             self._feed = min(self._feed + c.drill_feed_rate_m_s * dt, c.drill_stroke_m)
         else:
@@ -314,12 +332,27 @@ class SimMachine:
         if self._frozen is None:
             self._lc_latest = sample
             self._lc_queue.append(sample)
-        if self._guard_force_n > 0.0 and value >= self._guard_force_n:
+        descending = self._z_goal < float(np.mean(self._z_pos)) - 1e-6
+        if self._guard_force_n > 0.0 and value >= self._guard_force_n and descending:
             # Guarded press: stop Z on this sample (the I/O board does this locally on the machine).
             self._guard_force_n = 0.0
             self._guard_stopped = True
             self._z_goal = float(np.mean(self._z_pos + stop_distance(self._z_vel, c.z_accel_m_s2)))
             self._update_z_target()
+        else:
+            self._bound_press(value)
+
+    def _bound_press(self, force_n: float) -> None:
+        """Bounded press (the board's own law, ``io_board_firmware.press_speed_limit``): the Z speed
+        towards the panel after this sample."""
+        descending = self._z_goal < float(np.mean(self._z_pos)) - 1e-6
+        if self._guard_force_n <= 0.0 or self._press_peak_n <= 0.0 or not descending:
+            self._z_speed = self._z_goal_speed
+            return
+        # advance_axes needs a speed limit > 0: a tiny one holds Z where the law says stop.
+        self._z_speed = max(1e-9, press_speed_limit(
+            force_n, self._press_peak_n, self._lc_period, self._press_stiffness, float(abs(np.mean(self._z_vel))),
+            self.config.z_accel_m_s2, self._z_goal_speed))
 
     def _validate_injection(self, injection: FaultInjection) -> None:
         kind, target = injection.kind, injection.target

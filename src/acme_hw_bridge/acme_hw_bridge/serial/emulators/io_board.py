@@ -1,18 +1,22 @@
-"""The ACME I/O board (protocol v1, PROTOCOL.md), emulated on a pseudo-terminal.
+"""The ACME I/O board emulated on a pseudo-terminal: the real firmware core on emulated hardware.
 
-Plausible physics, enough to exercise the serial path: four Z actuators that follow the common
-target at up to `z_max_speed_m_s` and stall at `z_force_limit_n`; a nose that meets the panel at
-`contact_height_m` with `contact_stiffness_n_m`; an HX711 converting at 10 or 80 samples/s with
-noise; per-cup vacuum pumped down with a time constant, minus per-cup leaks; a drill feed running
-at 20 mm/s over its 32 mm stroke with its end sensor; the board's watchdog (drill valve closed,
-Z retracted to the full stroke when no SetOutputs arrives in time). Injections beyond
-`PtyDevice`'s: cup leaks, a stuck load cell (HX711 never ready: LOAD_CELL fault), a Z actuator lag.
+The protocol and every rule of the board (watchdog, power-on defaults, drill interlocks, safety
+inputs, guarded and bounded press, faults) are the firmware's own: ``io_board_firmware.IoBoard``,
+the very file flashed onto the board (``firmware/io_board/io_board_core.py``). This module only
+emulates what its pins see, with plausible physics: four Z actuators that follow the commanded
+target at the commanded speed and stall (current limit) at `z_force_limit_n`; a nose that meets
+the panel at `contact_height_m` with `contact_stiffness_n_m`; an HX711 converting at 10 or 80
+samples/s with noise; per-cup vacuum pumped down with a time constant, minus per-cup leaks; the
+air supply; a drill feed at 20 mm/s over its 32 mm stroke with its end sensor; the emergency-stop
+and cobot safety inputs. Injections beyond `PtyDevice`'s: cup leaks, a stuck load cell (HX711
+never ready), a Z actuator lag, air pressure, the two safety inputs, and a board reset (power
+cycle: the core starts again unconfigured, boot count + 1).
 """
-import collections
 import random
 import threading
 import time
 
+from acme_hw_bridge import io_board_firmware as fw
 from acme_hw_bridge.serial import io_board as proto
 from acme_hw_bridge.serial.emulators.pty_device import PtyDevice
 
@@ -24,11 +28,118 @@ _FEED_RETRACT_M_S = 0.040
 _VACUUM_MAX_PA = 80_000.0
 _PUMP_DOWN_TAU_S = 0.3
 _VENT_TAU_S = 0.1
-_HX711_NOT_READY_PERIODS = 4     # the board flags LOAD_CELL after this many missed conversions
+_SUPPLY_PRESSURE_PA = 700e3     # 7 bar: above the 620 kPa (90 psi) the drill and Venturi need
+
+
+class _Hardware:
+    """What the firmware's pins see: actuators, sensors, valves and inputs (the board's lock held)."""
+
+    def __init__(self, z_stroke_m, contact_height_m, contact_stiffness_n_m, z_max_speed_m_s, z_force_limit_n,
+                 load_cell_noise_n, seed):
+        self.z_stroke_m = z_stroke_m
+        self.z_max_speed_m_s = z_max_speed_m_s
+        self.z_accel_m_s2 = 0.0            # relay-driven actuators: full speed at once
+        self.contact_height_m = contact_height_m
+        self.contact_stiffness_n_m = contact_stiffness_n_m
+        self.z_force_limit_n = z_force_limit_n
+        self.load_cell_noise_n = load_cell_noise_n
+        self.random = random.Random(seed)
+        self.z_base_m = z_stroke_m
+        self.z_lag_m = [0.0] * proto.Z_ACTUATOR_COUNT
+        self.z_target_m, self.z_speed_m_s = z_stroke_m, 0.0
+        self.stalled = False
+        self.drill_valve = self.vacuum_valve = False
+        self.feed_m = 0.0
+        self.vacuum_pa = [0.0] * proto.CUP_COUNT
+        self.leak_pa_s = [0.0] * proto.CUP_COUNT
+        self.air_pressure_pa = _SUPPLY_PRESSURE_PA
+        self.estop = self.cobot_stop = False
+        self.hx711_rate_hz = 10
+        self.load_cell_stuck = False
+        self.conversion_s = None          # time of the next conversion
+        self.pending_sample_n = None
+
+    # -- the firmware's view --------------------------------------------------------------------
+    def read_z_positions_m(self):
+        return [self.z_base_m + lag for lag in self.z_lag_m]
+
+    def command_z(self, target_m, speed_m_s):
+        self.z_target_m, self.z_speed_m_s = target_m, speed_m_s
+
+    def z_overloaded(self):
+        return self.stalled
+
+    def read_load_cell(self):
+        sample, self.pending_sample_n = self.pending_sample_n, None
+        return sample
+
+    def read_vacuum_pa(self):
+        return list(self.vacuum_pa)
+
+    def read_air_pressure_pa(self):
+        return self.air_pressure_pa
+
+    def read_feed_at_end(self):
+        return self.feed_m >= _FEED_STROKE_M
+
+    def read_estop(self):
+        return self.estop
+
+    def read_cobot_stop(self):
+        return self.cobot_stop
+
+    def set_drill_valve(self, on):
+        self.drill_valve = bool(on)
+
+    def set_vacuum_valve(self, on):
+        self.vacuum_valve = bool(on)
+
+    def set_load_cell_rate(self, rate_hz):
+        self.hx711_rate_hz = rate_hz
+        self.conversion_s = None       # conversions start again at the new rate
+
+    # -- physics --------------------------------------------------------------------------------
+    def d1(self):
+        return self.z_base_m + sum(self.z_lag_m) / len(self.z_lag_m)
+
+    def force_n(self):
+        return max(0.0, self.contact_height_m - self.d1()) * self.contact_stiffness_n_m
+
+    def advance(self, now_s, dt_s):
+        error = self.z_target_m - self.z_base_m
+        step = max(-self.z_speed_m_s * dt_s, min(self.z_speed_m_s * dt_s, error))
+        before = self.z_base_m
+        self.z_base_m += step
+        self.stalled = step < 0 and self.force_n() >= self.z_force_limit_n
+        if self.stalled:
+            self.z_base_m = before           # the actuators' current limit: they stall against the panel
+        if self.drill_valve:
+            self.feed_m = min(_FEED_STROKE_M, self.feed_m + _FEED_RATE_M_S * dt_s)
+        else:
+            self.feed_m = max(0.0, self.feed_m - _FEED_RETRACT_M_S * dt_s)
+        for cup in range(proto.CUP_COUNT):
+            vacuum = self.vacuum_pa[cup]
+            if self.vacuum_valve and self.air_pressure_pa > 0.0:
+                vacuum += (_VACUUM_MAX_PA - vacuum) * min(1.0, dt_s / _PUMP_DOWN_TAU_S)
+            else:
+                vacuum -= vacuum * min(1.0, dt_s / _VENT_TAU_S)
+            self.vacuum_pa[cup] = max(0.0, vacuum - self.leak_pa_s[cup] * dt_s)
+        self._convert(now_s)
+
+    def _convert(self, now_s):
+        period_s = 1.0 / self.hx711_rate_hz
+        if self.conversion_s is None:
+            self.conversion_s = now_s + period_s
+        if now_s < self.conversion_s or self.load_cell_stuck:
+            return
+        self.pending_sample_n = self.force_n() + self.random.gauss(0.0, self.load_cell_noise_n)
+        # The HX711's own grid; after a stall of this process (a loaded host) it starts again from now.
+        late = now_s - self.conversion_s > period_s
+        self.conversion_s = now_s + period_s if late else self.conversion_s + period_s
 
 
 class IoBoardEmulator(PtyDevice):
-    """The I/O board behind a pty.
+    """The I/O board behind a pty: `io_board_firmware.IoBoard` on emulated hardware.
 
     Parameters
     ----------
@@ -43,7 +154,7 @@ class IoBoardEmulator(PtyDevice):
     z_max_speed_m_s : float
         Speed of the actuators, m/s.
     z_force_limit_n : float
-        Actuators stall at this clamp force, N.
+        Actuators stall (current limit: the board's Z_OVERLOAD) at this clamp force, N.
     load_cell_noise_n : float
         HX711 noise, N RMS.
     """
@@ -52,173 +163,117 @@ class IoBoardEmulator(PtyDevice):
                  z_max_speed_m_s=0.010, z_force_limit_n=2000.0, load_cell_noise_n=2.0, tick_period_s=0.001,
                  seed=0):
         super().__init__(link_path, tick_period_s)
-        self.z_stroke_m = z_stroke_m
-        self.contact_height_m = contact_height_m
-        self.contact_stiffness_n_m = contact_stiffness_n_m
-        self.z_max_speed_m_s = z_max_speed_m_s
-        self.z_force_limit_n = z_force_limit_n
-        self.load_cell_noise_n = load_cell_noise_n
-        self._random = random.Random(seed)
-        self._framer = proto.Framer()
-        now = time.monotonic()
-        self.z_positions_m = [z_stroke_m] * proto.Z_ACTUATOR_COUNT
-        self.z_lag_m = [0.0] * proto.Z_ACTUATOR_COUNT
-        self.z_target_m = z_stroke_m
-        self.z_speed_m_s = z_max_speed_m_s
-        self.z_stop_at_force_n = 0.0
-        self.z_command = (z_stroke_m, 0.0)
-        self.guard_stopped = False
-        self.drill_valve = self.vacuum_valve = False
-        self.feed_m = 0.0
-        self.vacuum_pa = [0.0] * proto.CUP_COUNT
-        self.leak_pa_s = [0.0] * proto.CUP_COUNT
-        self.hx711_rate_hz = 10
-        self.load_cell_stuck = False
-        self.sample_count = 0
-        self.sample_time_s = now
-        # (force N, conversion time s) of the last samples, newest first
-        self.samples = collections.deque([(0.0, now)] * proto.LOAD_CELL_HISTORY, maxlen=proto.LOAD_CELL_HISTORY)
-        self.watchdog_timeout_s = 0.0
-        self.last_outputs_s = now
-        self.fault = proto.BoardFault.NONE
+        self.hardware = _Hardware(z_stroke_m, contact_height_m, contact_stiffness_n_m, z_max_speed_m_s,
+                                  z_force_limit_n, load_cell_noise_n, seed)
+        self.boot_count = 1
+        self.board = fw.IoBoard(self.hardware, self.boot_count, fw.RESET_POWER_ON)
         self.watchdog_tripped = threading.Event()
-        self._last_tick_s = now
+        self._last_tick_s = time.monotonic()
 
-    # -- injections -------------------------------------------------------------------------
-    def set_leak(self, cup_index, leak_pa_s):
-        """Leak on one cup (0-based), Pa/s of vacuum lost."""
+    # -- state, for tests -----------------------------------------------------------------------
+    @property
+    def faults(self):
+        """Latched faults of the board."""
         with self._lock:
-            self.leak_pa_s[cup_index] = leak_pa_s
+            return proto.BoardFault(self.board.faults)
 
-    def set_load_cell_stuck(self, stuck=True):
-        """HX711 stops converting (no new samples; the board latches LOAD_CELL)."""
-        with self._lock:
-            self.load_cell_stuck = stuck
+    @property
+    def drill_valve(self):
+        return self.hardware.drill_valve
 
-    def set_z_lag(self, actuator_index, lag_m):
-        """One Z actuator sits `lag_m` above the others (out of sync)."""
+    @property
+    def vacuum_valve(self):
+        return self.hardware.vacuum_valve
+
+    @property
+    def z_positions_m(self):
         with self._lock:
-            self.z_lag_m[actuator_index] = lag_m
+            return self.hardware.read_z_positions_m()
+
+    @property
+    def z_target_m(self):
+        return self.hardware.z_target_m
+
+    @property
+    def contact_height_m(self):
+        return self.hardware.contact_height_m
+
+    @property
+    def hx711_rate_hz(self):
+        return self.board.hx711_rate_hz
 
     def clamp_force_n(self):
         """Force on the nose now (without load-cell noise), N."""
         with self._lock:
-            return self._force_n(self._d1())
+            return self.hardware.force_n()
 
-    # -- PtyDevice --------------------------------------------------------------------------
+    def set_physics(self, **values):
+        """Change emulated physics, e.g. ``z_max_speed_m_s`` or ``contact_stiffness_n_m``."""
+        with self._lock:
+            for name, value in values.items():
+                if not hasattr(self.hardware, name):
+                    raise AttributeError(f'no emulated quantity {name!r}')
+                setattr(self.hardware, name, value)
+
+    # -- injections -----------------------------------------------------------------------------
+    def set_leak(self, cup_index, leak_pa_s):
+        """Leak on one cup (0-based), Pa/s of vacuum lost."""
+        self.set_physics_item('leak_pa_s', cup_index, leak_pa_s)
+
+    def set_z_lag(self, actuator_index, lag_m):
+        """One Z actuator sits `lag_m` above the others (out of sync)."""
+        self.set_physics_item('z_lag_m', actuator_index, lag_m)
+
+    def set_physics_item(self, name, index, value):
+        with self._lock:
+            getattr(self.hardware, name)[index] = value
+
+    def set_load_cell_stuck(self, stuck=True):
+        """HX711 stops converting (no new samples; the board latches LOAD_CELL)."""
+        self.set_physics(load_cell_stuck=stuck)
+
+    def set_air_pressure(self, pressure_pa):
+        """Supply air pressure, Pa gauge."""
+        self.set_physics(air_pressure_pa=pressure_pa)
+
+    def press_estop(self, pressed=True):
+        """The emergency-stop input (pressed: stop asked)."""
+        self.set_physics(estop=pressed)
+
+    def set_cobot_stop(self, stop=True):
+        """The cobot safety input (the UR's safety output through the safety relay asks to stop)."""
+        self.set_physics(cobot_stop=stop)
+
+    def power_cycle(self):
+        """The board resets: the firmware starts again (unconfigured, valves closed), boot count + 1."""
+        with self._lock:
+            self.boot_count += 1
+            self.hardware.set_load_cell_rate(10)
+            self.board = fw.IoBoard(self.hardware, self.boot_count, fw.RESET_POWER_ON)
+
+    # -- PtyDevice ------------------------------------------------------------------------------
     def handle_bytes(self, data):
-        for message in self._framer.feed(data):
-            self.frames_received += 1
-            if isinstance(message, proto.Configure):
-                self.hx711_rate_hz = message.hx711_rate_hz
-                self.watchdog_timeout_s = message.watchdog_timeout_s
-                self.last_outputs_s = time.monotonic()
-                self.send_reply(proto.encode(proto.ConfigAck(message.seq, proto.PROTOCOL_VERSION,
-                                                             self.hx711_rate_hz, self.watchdog_timeout_s)))
-            elif isinstance(message, proto.SetOutputs):
-                self._apply(message)
-                self.send_reply(proto.encode(self._status(message.seq)))
-            else:
-                reply = proto.Nack(message.seq, proto.NackReason.UNKNOWN_TYPE, proto.type_code(message))
-                self.send_reply(proto.encode(reply))
+        now_s = time.monotonic()
+        self._advance(now_s)        # the pins the firmware reads are up to date, as on the board
+        reply = self.board.feed(data, _ms(now_s))
+        self.frames_received = self.board.frames_received
+        self.hardware.hx711_rate_hz = self.board.hx711_rate_hz     # the RATE pin follows Configure
+        if reply:
+            self.send_reply(reply)
 
     def tick(self, now_s):
-        dt_s = now_s - self._last_tick_s
-        self._last_tick_s = now_s
-        if (self.watchdog_timeout_s > 0 and now_s - self.last_outputs_s > self.watchdog_timeout_s
-                and self.fault != proto.BoardFault.WATCHDOG):
-            self._trip(proto.BoardFault.WATCHDOG)
+        self._advance(now_s)
+        self.board.tick(_ms(now_s))
+        if self.board.faults & fw.F_WATCHDOG:
             self.watchdog_tripped.set()
-        self._move_z(dt_s)
-        self._convert_load_cell(now_s)
-        self._run_feed(dt_s)
-        self._pump_vacuum(dt_s)
-
-    # -- internals --------------------------------------------------------------------------
-    def _apply(self, message):
-        self.last_outputs_s = time.monotonic()
-        if message.clear_fault and self._fault_cause_gone():
-            self.fault = proto.BoardFault.NONE
-            self.watchdog_tripped.clear()
-        command = (message.z_target_m, message.z_stop_at_force_n)
-        if command != self.z_command:   # a new move; repeating the same one keeps a guard stop
-            self.z_command = command
-            self.guard_stopped = False
-        if self.fault != proto.BoardFault.NONE:
-            pass    # a latched fault keeps Z retracting and the drill off until it is cleared
-        elif not self.guard_stopped:
-            self.z_target_m = min(max(message.z_target_m, 0.0), self.z_stroke_m)
-        self.z_speed_m_s = min(message.z_speed_m_s, self.z_max_speed_m_s)
-        self.z_stop_at_force_n = message.z_stop_at_force_n
-        self.drill_valve = message.drill_valve and self.fault == proto.BoardFault.NONE
-        self.vacuum_valve = message.vacuum_valve
-
-    def _fault_cause_gone(self):
-        return self.fault != proto.BoardFault.LOAD_CELL or not self.load_cell_stuck
-
-    def _trip(self, fault):
-        self.fault = fault
-        self.drill_valve = False
-        self.z_target_m = self.z_stroke_m
-        self.z_speed_m_s = self.z_max_speed_m_s
-        self.z_stop_at_force_n = 0.0
-        self.guard_stopped = False
-
-    def _d1(self):
-        return sum(self.z_positions_m) / len(self.z_positions_m)
-
-    def _force_n(self, d1_m):
-        return max(0.0, self.contact_height_m - d1_m) * self.contact_stiffness_n_m
-
-    def _move_z(self, dt_s):
-        if self.guard_stopped:
-            return
-        base = min(self.z_positions_m[i] - self.z_lag_m[i] for i in range(len(self.z_positions_m)))
-        error = self.z_target_m - base
-        step = max(-self.z_speed_m_s * dt_s, min(self.z_speed_m_s * dt_s, error))
-        if step < 0 and self._force_n(base + step) >= self.z_force_limit_n:
-            step = 0.0    # stalled against the panel
-        base += step
-        self.z_positions_m = [base + lag for lag in self.z_lag_m]
-
-    def _convert_load_cell(self, now_s):
-        period_s = 1.0 / self.hx711_rate_hz
-        if self.load_cell_stuck:
-            if now_s - self.sample_time_s > _HX711_NOT_READY_PERIODS * period_s and self.fault == proto.BoardFault.NONE:
-                self._trip(proto.BoardFault.LOAD_CELL)
-            return
-        if now_s - self.sample_time_s < period_s:
-            return
-        # Conversions on the HX711's own fixed grid (a late tick does not shift the later ones).
-        self.sample_time_s = now_s if now_s - self.sample_time_s > 2 * period_s else self.sample_time_s + period_s
-        self.sample_count = (self.sample_count + 1) & 0xFFFF
-        force_n = self._force_n(self._d1()) + self._random.gauss(0.0, self.load_cell_noise_n)
-        self.samples.appendleft((force_n, self.sample_time_s))
-        if 0 < self.z_stop_at_force_n <= force_n and self.z_target_m < self._d1():
-            self.z_target_m = self._d1()
-            self.guard_stopped = True
-
-    def _run_feed(self, dt_s):
-        if self.drill_valve:
-            self.feed_m = min(_FEED_STROKE_M, self.feed_m + _FEED_RATE_M_S * dt_s)
         else:
-            self.feed_m = max(0.0, self.feed_m - _FEED_RETRACT_M_S * dt_s)
+            self.watchdog_tripped.clear()
 
-    def _pump_vacuum(self, dt_s):
-        for cup in range(proto.CUP_COUNT):
-            vacuum = self.vacuum_pa[cup]
-            if self.vacuum_valve:
-                vacuum += (_VACUUM_MAX_PA - vacuum) * min(1.0, dt_s / _PUMP_DOWN_TAU_S)
-            else:
-                vacuum -= vacuum * min(1.0, dt_s / _VENT_TAU_S)
-            self.vacuum_pa[cup] = max(0.0, vacuum - self.leak_pa_s[cup] * dt_s)
 
-    def _status(self, seq):
-        now = time.monotonic()
-        return proto.Status(
-            seq=seq, z_positions_m=tuple(self.z_positions_m),
-            load_cell_forces_n=tuple(force for force, _ in self.samples), load_cell_sample_count=self.sample_count,
-            load_cell_ages_s=tuple(now - stamp for _, stamp in self.samples),
-            vacuum_pa=tuple(self.vacuum_pa), drill_valve=self.drill_valve, vacuum_valve=self.vacuum_valve,
-            feed_at_end=self.feed_m >= _FEED_STROKE_M, z_moving=abs(self.z_target_m - self._d1()) > 5e-6,
-            guard_stopped=self.guard_stopped, fault=self.fault)
+    def _advance(self, now_s):
+        self.hardware.advance(now_s, now_s - self._last_tick_s)
+        self._last_tick_s = now_s
+
+
+def _ms(seconds):
+    return int(seconds * 1000.0)

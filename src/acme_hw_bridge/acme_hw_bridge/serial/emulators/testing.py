@@ -8,15 +8,17 @@ Used by the tests and `benchmarks/bench_serial.py`::
 import contextlib
 import dataclasses
 import os
+import threading
 import time
 
 import acme_kinematics as ak
 
+from acme_hw_bridge import backend as api
 from acme_hw_bridge.serial.emulators.dynamixel_bus import DynamixelBusEmulator, EmulatedServo
 from acme_hw_bridge.serial.emulators.io_board import IoBoardEmulator
 from acme_hw_bridge.serial.config import SerialConfig
 
-__all__ = ['EmulatedMachine', 'emulated_machine', 'wait_until']
+__all__ = ['EmulatedMachine', 'emulated_machine', 'wait_until', 'fed_watchdog', 'press_and_attach', 'DRILL_LIMITS']
 
 # Timing for a shared 2-core test machine: short enough for fast tests, long enough not to flake.
 TEST_TIMING = dict(dynamixel_latency_s=0.02, io_board_reply_timeout_s=0.05, io_board_watchdog_timeout_s=1.0,
@@ -65,3 +67,36 @@ def wait_until(predicate, timeout_s=3.0, period_s=0.005):
         if value or time.monotonic() > deadline:
             return value
         time.sleep(period_s)
+
+
+#: The bridge's default drill bounds (interlocks.InterlockConfig): 30 s, 600 N to start, 500 N to hold, 50 kPa.
+DRILL_LIMITS = api.DrillLimits(30.0, 600.0, 500.0, 50_000.0)
+
+
+@contextlib.contextmanager
+def fed_watchdog(backend, period_s=0.01):
+    """Feed the backend's device watchdog from a thread, as the bridge's control loop does at every tick."""
+    stop = threading.Event()
+
+    def feed():
+        while not stop.wait(period_s):
+            backend.feed_watchdog()
+    thread = threading.Thread(target=feed, name='watchdog-feeder', daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join()
+
+
+def press_and_attach(backend, force_n=700.0):
+    """Vacuum on and Z pressed to ``force_n``: what the board needs to drill (put the panel close first:
+    ``machine.io_board.set_physics(contact_height_m=0.072)``)."""
+    backend.set_vacuum(True)
+    q = backend.read_state().joints.position
+    backend.command_joints(api.JointGoal((0.0,) + tuple(q[1:]), (0.01, 1.0, 1.0, 1.0, 1.0), force_n))
+    state = wait_until(lambda: (s := backend.read_state()).z_actuators.guard_stopped
+                       and min(s.vacuum.vacuum_pa) > DRILL_LIMITS.min_vacuum_pa and s, timeout_s=10.0)
+    assert state, f'no press to {force_n} N with the cups attached: {backend.read_state()}'
+    return state

@@ -1,0 +1,1 @@
+../../../firmware/io_board/io_board_core.py

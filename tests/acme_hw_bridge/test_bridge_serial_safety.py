@@ -1,0 +1,69 @@
+"""What the I/O board guarantees with the whole bridge above it (serial backend, emulators on real ptys,
+real rclpy): a hung control loop trips the board's watchdog; the safety inputs stop and latch."""
+import dataclasses
+import time
+
+import pytest
+
+from acme_hw_bridge.serial.emulators.testing import emulated_machine
+
+from .test_bridge_node import D1_MAX_M, PANEL_D1_M, Graph
+
+
+@pytest.fixture
+def serial_graph(tmp_path):
+    with emulated_machine(tmp_path) as devices:
+        devices.io_board.set_physics(contact_height_m=PANEL_D1_M)
+        params = {}
+        for field in dataclasses.fields(devices.config):
+            value = getattr(devices.config, field.name)
+            plain = list(value) if isinstance(value, tuple) else getattr(value, 'item', lambda: value)()
+            params[f'serial.{field.name}'] = plain     # ROS parameters take no numpy scalars
+        # Real time on a shared, loaded host: staleness is tested on the sim; here the board's guarantees.
+        graph = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,
+                       **params})
+        try:
+            yield graph, devices
+        finally:
+            graph.close()
+
+
+def drilling(graph, devices):
+    graph.attach()
+    graph.press(700.0)
+    response = graph.set_bool('drill', True)
+    assert response.success, response.message
+    graph.wait_for(lambda: devices.io_board.drill_valve, 'drill valve open on the board')
+
+
+def test_a_hung_control_loop_leaves_the_board_safe_within_its_watchdog_time(serial_graph):
+    graph, devices = serial_graph
+    drilling(graph, devices)
+    watchdog_s = devices.config.io_board_watchdog_timeout_s
+    with graph.bridge._control.lock:    # the control loop blocks here: a hung loop, serial workers still running
+        hung_at = time.monotonic()
+        assert devices.io_board.watchdog_tripped.wait(timeout=watchdog_s + 1.0)
+        tripped_after_s = time.monotonic() - hung_at
+        assert not devices.io_board.drill_valve and devices.io_board.z_target_m >= D1_MAX_M - 1e-6
+    assert watchdog_s - 0.05 <= tripped_after_s <= watchdog_s + 0.5
+    tool = graph.wait_for_message('tool_state', lambda m: 'comm_loss' in m.fault, 'the watchdog trip latched')
+    assert not tool.drill_on
+
+
+@pytest.mark.parametrize('inject, fault', [('press_estop', 'emergency_stop'), ('set_cobot_stop', 'cobot_stop')])
+def test_a_safety_input_stops_drill_and_z_and_latches_until_released_and_homed(serial_graph, inject, fault):
+    graph, devices = serial_graph
+    drilling(graph, devices)
+    getattr(devices.io_board, inject)(True)
+    graph.wait_for(lambda: not devices.io_board.drill_valve, 'drill valve closed by the board')
+    tool = graph.wait_for_message('tool_state', lambda m: fault in m.fault, f'{fault} latched')
+    assert not tool.drill_on
+    z_stopped = devices.io_board.z_positions_m[0]
+    assert z_stopped < PANEL_D1_M                      # Z held where it stopped, not driven
+    home = graph.trigger('home')
+    assert not home.success and fault in home.message  # the input still asks to stop
+    assert devices.io_board.z_positions_m[0] == pytest.approx(z_stopped, abs=1e-6)
+    getattr(devices.io_board, inject)(False)
+    home = graph.trigger('home')
+    assert home.success, home.message
+    assert devices.io_board.faults == 0 and min(devices.io_board.z_positions_m) >= D1_MAX_M - 1e-4
