@@ -26,6 +26,9 @@
         offsets: [0.0, 0.0, 0.0, 0.0] # joint value at shaft angle 0 (m, m, rad, rad), from homing
         max_velocity: [0.062, 0.062, 0.576, 0.576]   # m/s, m/s, rad/s, rad/s: 62 mm/s X-Y, 5.5 rev/min tilts
         max_acceleration: [0.5, 0.5, 3.0, 3.0]       # m/s^2, m/s^2, rad/s^2, rad/s^2 (servo profile)
+        homing_stops: [0.0, 0.0, -0.20944, -0.20944]   # X m, Y m, tilt B rad, tilt A rad at the low hard stops
+        homing_speed: [0.010, 0.1]    # m/s X-Y, rad/s tilts while homing against the stops
+        homing_current_fraction: 0.3  # of the servos' current limit while homing (a stall, not a crash)
         latency_s: 0.008              # adapter latency timer + return delay; status timeout = bytes + 2 x this
         watchdog_timeout_s: 0.5       # servos' bus watchdog (20 ms steps, <= 2.54 s): they stop when the bridge is silent
         comm_error_tolerance: 3       # consecutive failed sync reads tolerated; the next one is comm_loss

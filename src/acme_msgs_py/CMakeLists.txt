@@ -22,6 +22,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/ForwardKinematics.srv"
   "srv/InjectFault.srv"
   "srv/InverseKinematics.srv"
+  "action/Drill.action"
   "action/DrillSequence.action"
   "action/MoveTo.action"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs sensor_msgs

@@ -23,7 +23,7 @@ import acme_kinematics as ak
 from acme_hw_bridge.bridge_node import BridgeNode, BridgeSettings
 from acme_hw_bridge.interlocks import InterlockConfig
 from acme_hw_bridge.sim import SimConfig
-from acme_msgs_py.action import MoveTo
+from acme_msgs_py.action import Drill, MoveTo
 from acme_msgs_py.conversions import matrix_to_pose
 from acme_msgs_py.joints import JOINT_NAMES
 from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
@@ -33,6 +33,7 @@ from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
+from unique_identifier_msgs.msg import UUID
 
 NAMESPACE_PREFIX = '/bridge_test'
 TOPIC_TYPES = {'joint_states': JointState, 'clamp_force': ClampForce, 'vacuum': VacuumState,
@@ -68,6 +69,10 @@ class Graph:
         self._lock = threading.Lock()
         self._subscriptions = {}
         self._move_client = ActionClient(self.client, MoveTo, 'move_to')
+        self._drill_client = ActionClient(self.client, Drill, 'drill')
+        self._heartbeat_pub = self.client.create_publisher(UUID, 'drill/heartbeat', 10)
+        self.heartbeat_goals = set()     # drill goal UUIDs the client keeps alive (a live requester)
+        self.client.create_timer(0.05, self._send_heartbeats)
         self._service_clients = {}
         if activate:
             assert self.bridge.trigger_configure() == TransitionCallbackReturn.SUCCESS
@@ -158,6 +163,22 @@ class Graph:
         return self.move(mode=MoveTo.Goal.JOINT, joint_target=target, speed_scale=speed_scale,
                          stop_at_clamp_force=stop_at_clamp_force)
 
+    def _send_heartbeats(self):
+        for uuid in list(self.heartbeat_goals):
+            self._heartbeat_pub.publish(UUID(uuid=list(uuid)))
+
+    def send_drill(self, heartbeat=True, **goal_fields):
+        """Send a drill goal (kept alive by heartbeats unless told); the accepted goal handle."""
+        assert self._drill_client.wait_for_server(timeout_sec=TIMEOUT_S), 'drill action not available'
+        handle = _wait_future(self._drill_client.send_goal_async(Drill.Goal(**goal_fields)), 'drill goal')
+        assert handle.accepted
+        if heartbeat:
+            self.heartbeat_goals.add(bytes(handle.goal_id.uuid))
+        return handle
+
+    def drill(self, **goal_fields):
+        return _wait_future(self.send_drill(**goal_fields).get_result_async(), 'drill result').result
+
     # -------------------------------------------------------------- scenarios
     def attach(self):
         assert self.set_bool('vacuum', True).success
@@ -174,6 +195,7 @@ class Graph:
         response = self.set_bool('drill', True)
         assert response.success, response.message
         self.wait_for(lambda: self.machine.read_state().tool.feed_m > 0.001, 'drill feeding')
+
 
 
 def _wait_future(future, what, timeout_s=TIMEOUT_S):
@@ -550,3 +572,55 @@ def test_a_bad_parameter_value_is_refused_at_once_naming_it(graph, name, value, 
     result = graph.bridge.set_parameters([Parameter(name, value=value)])[0]
     assert not result.successful and reason in result.reason
     assert graph.bridge.set_parameters([Parameter('status_rate_hz', value=10.0)])[0].successful
+
+
+# ====================================================================== drill action
+def test_drill_action_drills_its_time_then_turns_the_drill_off(graph):
+    graph.attach()
+    graph.press()
+    result = graph.drill(duration=0.5)
+    assert result.success, result.message
+    assert result.drill_time >= 0.5 and result.peak_clamp_force >= 600.0 and 'drill off' in result.message
+    assert not graph.machine.read_state().tool.drill_on
+    until_end = graph.drill(duration=0.2, until_feed_end=True, timeout=10.0)
+    assert until_end.success and until_end.feed_at_end, until_end.message
+
+
+@pytest.mark.parametrize('graph', [{'sim.real_time_factor': 1.0}], indirect=True, ids=['params'])
+def test_drill_is_refused_while_an_axis_moves_or_a_motion_goal_runs(graph):
+    graph.attach()
+    graph.press(600.0)
+    # A slow press on to 1400 N (about 1.5 s): the drill is asked for while it runs, above 650 N.
+    press = graph.send_move(mode=MoveTo.Goal.JOINT, stop_at_clamp_force=1400.0, speed_scale=0.02,
+                            joint_target=JointState(name=['acme_z'], position=[PRESS_D1_M]))
+    graph.wait_for(lambda: graph.machine.true_clamp_force_n > 650.0, 'the press past 650 N, still running')
+    result = graph.drill(duration=0.5)
+    assert not result.success and ('motion goal is running' in result.message or 'axes moving' in result.message)
+    assert not graph.set_bool('drill', True).success
+    assert not graph.machine.read_state().tool.drill_on
+    assert _wait_future(press.get_result_async(), 'press').result.success
+
+
+def test_no_motion_while_the_drill_action_runs(graph):
+    graph.attach()
+    graph.press()
+    handle = graph.send_drill(duration=3.0)
+    graph.wait_for(lambda: graph.machine.read_state().tool.drill_on, 'drill on')
+    result = graph.move_joints(acme_z=D1_MAX_M)
+    assert not result.success and 'drill' in result.message
+    handle.cancel_goal_async()
+    drill = _wait_future(handle.get_result_async(), 'drill result').result
+    assert not drill.success and 'canceled' in drill.message and 'Z retracted' in drill.message
+
+
+def test_a_drill_whose_requester_goes_silent_stops_within_1_s(graph):
+    graph.attach()
+    graph.press()
+    handle = graph.send_drill(duration=20.0)
+    graph.wait_for(lambda: graph.machine.read_state().tool.drill_on, 'drill on')
+    graph.heartbeat_goals.clear()          # the requester crashes: no more heartbeats
+    silent_at = time.monotonic()
+    graph.wait_for(lambda: not graph.machine.ground_truth().tool.drill_on, 'drill off', timeout_s=3.0)
+    assert time.monotonic() - silent_at <= 1.0
+    result = _wait_future(handle.get_result_async(), 'drill result').result
+    assert not result.success and 'requester silent' in result.message

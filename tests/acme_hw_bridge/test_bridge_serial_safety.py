@@ -4,6 +4,7 @@ import dataclasses
 import time
 
 import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
 
 from acme_hw_bridge.serial.emulators.testing import emulated_machine
 
@@ -67,3 +68,17 @@ def test_a_safety_input_stops_drill_and_z_and_latches_until_released_and_homed(s
     home = graph.trigger('home')
     assert home.success, home.message
     assert devices.io_board.faults == 0 and min(devices.io_board.z_positions_m) >= D1_MAX_M - 1e-4
+
+
+def test_each_device_has_its_own_diagnostic_in_error_while_disconnected(serial_graph):
+    graph, devices = serial_graph
+    ok = graph.wait_for_message('/diagnostics', lambda m: any(s.name == 'bridge: backend dynamixel' and s.level == DiagnosticStatus.OK
+                                                              for s in m.status), 'the servo bus diagnosed OK')
+    hardware_ids = {s.name: s.hardware_id for s in ok.status}
+    assert hardware_ids['bridge: backend dynamixel'].startswith('acme/dynamixel ')
+    assert hardware_ids['bridge: backend io_board'].startswith('acme/io_board ')
+    devices.dynamixel.disconnect()
+    since = time.monotonic()
+    graph.wait_for_message('/diagnostics', lambda m: any(s.name == 'bridge: backend dynamixel' and s.level == DiagnosticStatus.ERROR
+                                                         and 'disconnected' in s.message for s in m.status),
+                           'the servo bus diagnosed ERROR', since=since)

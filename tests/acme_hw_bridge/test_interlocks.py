@@ -305,3 +305,32 @@ def test_contact_during_xy_or_tilt_motion_is_a_fault(locks):
     assert 'corexy_a, corexy_b moving' in new[0].message
     pressing = make_state(velocity=(-0.008, 0.0, 0.0, 0.0, 0.0), force=300.0)     # Z alone: a press
     assert Interlocks(InterlockConfig()).update(pressing, samples([300.0, 301.0] * 10), T0) == []
+
+
+def test_unreferenced_axes_may_not_move_but_z_may(locks):
+    state = make_state()
+    lost = replace(state, joints=replace(state.joints, referenced=(True, True, False, True, True)))
+    locks.update(lost, [], T0)
+    xy = (HOME[0],) + tuple(ak.xy_to_motors(0.1, 0.05)) + HOME[3:]
+    with pytest.raises(CommandRefusedError, match=r'axes not referenced \(corexy_b\).*home to reference them'):
+        locks.check_move(lost, xy)
+    assert locks.check_move(lost, (0.07,) + HOME[1:]).position[0] == 0.07      # Z alone is absolute
+
+
+def test_drill_limits_carry_the_interlock_thresholds_and_the_shorter_on_time(locks):
+    limits = locks.drill_limits(5.0)
+    assert (limits.max_on_s, limits.min_clamp_force_n, limits.hold_clamp_force_n, limits.min_vacuum_pa) == \
+        (5.0, 600.0, 500.0, 50_000.0)
+    assert locks.drill_limits(60.0).max_on_s == locks.config.drill_max_on_s
+
+
+def test_xy_moves_only_with_z_clear_of_the_last_contact(locks):
+    touched = make_state(q=(0.0500,) + HOME[1:], force=40.0)
+    locks.update(touched, samples([40.0 + 0.5 * (-1) ** i for i in range(20)]), T0)
+    lifted = make_state(q=(0.0510,) + HOME[1:], t=T0 + 0.1)
+    locks.update(lifted, samples([0.5 * (-1) ** i for i in range(20)], start=T0 - 0.1, first_seq=100), T0 + 0.1)
+    xy = (0.0510,) + tuple(ak.xy_to_motors(0.1, 0.05)) + HOME[3:]
+    with pytest.raises(CommandRefusedError, match=r'less than xy_clearance_m 2 mm above the last contact'):
+        locks.check_move(lifted, xy)
+    clear = make_state(q=(0.0521,) + HOME[1:], t=T0 + 0.1)
+    assert locks.check_move(clear, (0.0521,) + xy[1:]).position == (0.0521,) + xy[1:]

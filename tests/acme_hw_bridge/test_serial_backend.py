@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from acme_hw_bridge import backend as api
@@ -383,3 +384,28 @@ def test_a_board_reset_is_seen_and_the_board_configured_again(machine, backend):
     state = wait_until(lambda: (s := backend.read_state()).faults and s)
     assert [f.code for f in state.faults] == [api.FaultCode.COMM_LOSS] and 'restarted' in state.faults[0].message
     assert wait_until(lambda: backend.board_info.boot_count == 2 and not backend.read_state().faults)
+
+
+def test_a_servo_reboot_loses_the_turn_count_and_homing_against_the_stops_finds_it_again(tmp_path):
+    home = (0.076, 0.0275, 0.2395, 0.0, 0.0)      # corexy_b 37.6 rad: six whole turns
+    with emulated_machine(tmp_path, home_q=home, dynamixel_homing_speed=(0.06, 0.5)) as machine, \
+            SerialBackend(machine.config) as backend, fed_watchdog(backend):
+        assert all(backend.read_state().joints.referenced)
+        machine.dynamixel.inject_hardware_error(2, HardwareError.OVERLOAD)
+        assert wait_until(lambda: api.FaultCode.SERVO_FAULT in [f.code for f in backend.read_state().faults])
+        backend.clear_faults()            # reboots servo 2: its turn count starts again
+        state = wait_until(lambda: (s := backend.read_state()).joints.referenced == (True, True, False, True, True)
+                           and not s.faults and not s.joints.stale and s, timeout_s=5.0)
+        assert state, backend.read_state()
+        lost_turns = (home[2] - state.joints.position[2]) / (2 * math.pi * machine.config.dynamixel_pulley_radius_m)
+        assert lost_turns == pytest.approx(round(lost_turns), abs=0.01) and round(lost_turns) >= 5
+        backend.reference_axes()
+        assert wait_until(lambda: not backend.referencing and all(backend.read_state().joints.referenced),
+                          timeout_s=30.0)
+        state = backend.read_state()
+        # At the X-Y corner and the tilts' low stops, now read as such.
+        np.testing.assert_allclose(state.joints.position[1:], (0.0, 0.0, -0.20944, -0.20944), atol=5e-4)
+        backend.command_joints(api.JointGoal(home, (0.01, 0.06, 0.06, 0.5, 0.5)))
+        assert wait_until(lambda: abs(backend.read_state().joints.position[2] - home[2]) < 2e-4, timeout_s=15.0)
+        true_b = machine.config.servo_joints()[1].to_joint(machine.dynamixel.snapshot(2)[0])
+        assert true_b == pytest.approx(home[2], abs=5e-4)     # where the carriage really is

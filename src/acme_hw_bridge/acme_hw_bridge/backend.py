@@ -121,6 +121,10 @@ class JointSample:
         Time of the measurement, backend time base, s.
     stale : bool
         True when the backend knows these values are old.
+    referenced : tuple of 5 bool
+        Per joint, whether its position is known in the machine's frame. A servo in extended
+        position mode counts turns only while powered: after a reboot or a power loss its position
+        is off by whole turns until the axes are homed. Z (absolute actuators) is always referenced.
     """
 
     position: tuple[float, ...]
@@ -128,6 +132,7 @@ class JointSample:
     effort: tuple[float, ...]
     stamp_s: float
     stale: bool = False
+    referenced: tuple[bool, ...] = (True,) * JOINT_COUNT
 
 
 @dataclass(frozen=True)
@@ -524,6 +529,16 @@ class Backend(abc.ABC):
 
         The default does nothing; backends with resettable faults override it.
         """
+
+    def reference_axes(self) -> None:
+        """Start referencing the servo axes whose position is lost (``JointSample.referenced``);
+        the joints move (Z must be retracted first). The default does nothing: a backend whose axes
+        never lose their reference."""
+
+    @property
+    def referencing(self) -> bool:
+        """Whether a referencing run is going on."""
+        return False
 
     def inject_fault(self, injection: FaultInjection) -> None:
         """Inject a fault into a simulated machine.

@@ -40,11 +40,21 @@ accepted whenever the backend is open):
   Every descent is guarded at ``interlocks.max_clamp_force_n`` anyway. Feedback at ``status_rate_hz``.
   One goal at a time: a new goal, ``stop_all``, ``home`` or a fault ends the running one (aborted,
   with the reason). Cancel: drill off, motion stopped, Z retracted.
-- services ``vacuum`` and ``drill`` (std_srvs/SetBool): the Venturi valve and the drill solenoid.
-  Drill on needs every cup attached, the clamp force >= ``interlocks.clamp_force_threshold_n``
-  (default 600 N) on a trustworthy load cell, and no latched fault; a drill left on longer than
-  ``interlocks.drill_max_on_s`` (default 30 s) is a ``drill_timeout`` fault. Vacuum off is refused
-  while the nose is pressed or the drill runs. Attachment itself is seen on ``vacuum`` (``all_attached``).
+- action ``drill`` (acme_msgs_py/Drill): one hole, owned and bounded by the bridge (``drilling``):
+  ``duration`` of on-time, optionally until the feed-stroke end sensor (``until_feed_end``),
+  ``timeout`` (<= ``interlocks.drill_max_on_s``), feedback of the feed, cancel (drill off, Z
+  retracted). Refused while any axis moves or a motion goal runs; motion is refused while it runs.
+  Its client publishes the goal's UUID on ``drill/heartbeat`` (unique_identifier_msgs/UUID) at
+  10 Hz or faster; silent for ``interlocks.drill_requester_timeout_s`` (0.8 s wall) the drill
+  stops (drill off, Z retracted): a requester that disappears stops the drill within 1 s.
+- services ``vacuum`` and ``drill`` (std_srvs/SetBool): the Venturi valve and the drill solenoid
+  (kept for maintenance; the ``drill`` action is what a sequence uses). Drill on passes the same
+  checks as the action (still axes, no motion goal, every cup attached, the clamp force >=
+  ``interlocks.clamp_force_threshold_n`` (default 600 N) on a trustworthy load cell, no latched
+  fault) and the same bound: a drill left on longer than ``interlocks.drill_max_on_s`` (default
+  30 s) is a ``drill_timeout`` fault, and the I/O board turns it off by itself at that limit.
+  Vacuum off is refused while the nose is pressed or the drill runs. Attachment itself is seen on
+  ``vacuum`` (``all_attached``).
 - ``home`` (std_srvs/Trigger): drill off, clears faults whose cause is gone (reboots faulted servos),
   retracts Z, then moves X-Y and tilts to ``acme_kinematics.HOME_Q``; answers when home is reached
   (success) or with the faults that remain latched.
@@ -77,7 +87,8 @@ fields, e.g. ``interlocks.drill_max_on_s`` (30 s of backend time, > 0)), ``sim.*
 ``sim.panel_contact_d1_m``, ``sim.faults``) and ``serial.*`` (the serial backend's).
 
 Modules: this node only wires them. ``control`` (the control loop, the lock and the safe
-reaction), ``motion`` (the phased motion executor), ``commands`` (the action and services),
+reaction), ``motion`` (the phased motion executor), ``drilling`` (the drill executor),
+``commands`` (the actions and services),
 ``publishing`` (the state topics), ``diagnostics``, ``settings`` (parameters), ``interlocks``,
 ``backend`` (the contract), ``sim/`` and ``serial/`` (the two backends).
 """
@@ -94,6 +105,7 @@ from acme_msgs_py.graph import run_node
 from .backend import Backend, BackendError, JointGoal, MachineState
 from .commands import CommandInterfaces
 from .control import ControlLoop
+from .drilling import DrillExecutor
 from .interlocks import InterlockConfig, Interlocks
 from .motion import MotionExecutor
 from .publishing import StatePublishers
@@ -113,7 +125,8 @@ class BridgeNode(LifecycleNode):
         self._control = ControlLoop(self.get_logger(), self.context.ok, self._on_backend_dead)
         self._motion = MotionExecutor(self._control, lambda: self._settings, self.context.ok)
         self._state_publishers: StatePublishers | None = None
-        self._commands = CommandInterfaces(self, self._control, self._motion)
+        self._drilling = DrillExecutor(self._control, lambda: 1.0 / self._settings.status_rate_hz, self.context.ok)
+        self._commands = CommandInterfaces(self, self._control, self._motion, self._drilling)
         self.add_on_set_parameters_callback(lambda parameters: check_parameter_change(self, parameters))
 
     # ================================================================ lifecycle

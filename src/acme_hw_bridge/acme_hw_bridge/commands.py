@@ -1,5 +1,5 @@
-"""The bridge's commands: the ``move_to`` action and the ``vacuum``, ``drill``, ``home``, ``stop_all``
-and ``inject_fault`` services.
+"""The bridge's commands: the ``move_to`` and ``drill`` actions and the ``vacuum``, ``drill``, ``home``,
+``stop_all`` and ``inject_fault`` services.
 
 Every handler takes the control loop's lock, passes the interlocks, then talks to the backend;
 a refusal answers with the reason (``<command> refused: ...``) and changes nothing.
@@ -7,24 +7,30 @@ a refusal answers with the reason (``<command> refused: ...``) and changes nothi
 from __future__ import annotations
 
 import math
+import threading
+import time
 
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from std_srvs.srv import SetBool, Trigger
+from unique_identifier_msgs.msg import UUID
 
 import acme_kinematics as ak
-from acme_msgs_py.action import MoveTo
+from acme_msgs_py.action import Drill, MoveTo
 from acme_msgs_py.conversions import joint_vector_to_state, pose_to_matrix
 from acme_msgs_py.joints import JOINT_NAMES
 from acme_msgs_py.srv import InjectFault
 
 from .backend import BackendError, FaultInjection, FaultKind, MachineState
 from .control import ControlLoop
+from .drilling import DrillExecutor
 from .interlocks import CommandRefusedError
 from .motion import MotionExecutor
 from .stamps import to_stamp
 
 __all__ = ['CommandInterfaces']
+
+_REFERENCING_TIMEOUT_S = 90.0     # s of backend time: X, Y and both tilts to their stops at homing speed
 
 
 class CommandInterfaces:
@@ -35,16 +41,24 @@ class CommandInterfaces:
     node : rclpy.node.Node
     control : ControlLoop
     motion : MotionExecutor
+    drilling : DrillExecutor
     """
 
-    def __init__(self, node, control: ControlLoop, motion: MotionExecutor):
+    def __init__(self, node, control: ControlLoop, motion: MotionExecutor, drilling: DrillExecutor):
         self._logger = node.get_logger()
-        self._control, self._motion = control, motion
+        self._control, self._motion, self._drilling = control, motion, drilling
+        self._heartbeats: dict[bytes, float] = {}     # drill goal UUID -> wall time of its last heartbeat
+        self._heartbeat_lock = threading.Lock()
         group = ReentrantCallbackGroup()
         self._action_server = ActionServer(
             node, MoveTo, 'move_to', execute_callback=self._execute_move,
             goal_callback=lambda goal: GoalResponse.ACCEPT,
             cancel_callback=lambda goal_handle: CancelResponse.ACCEPT, callback_group=group)
+        self._drill_server = ActionServer(
+            node, Drill, 'drill', execute_callback=self._execute_drill,
+            goal_callback=lambda goal: GoalResponse.ACCEPT,
+            cancel_callback=lambda goal_handle: CancelResponse.ACCEPT, callback_group=group)
+        node.create_subscription(UUID, 'drill/heartbeat', self._on_drill_heartbeat, 10, callback_group=group)
         node.create_service(SetBool, 'vacuum', self._on_vacuum, callback_group=group)
         node.create_service(SetBool, 'drill', self._on_drill, callback_group=group)
         node.create_service(Trigger, 'home', self._on_home, callback_group=group)
@@ -72,7 +86,7 @@ class CommandInterfaces:
             try:
                 if request.data:
                     state = c.require_active()
-                    c.interlocks.check_drill(state, True)
+                    self._drilling.check_can_start(state)
                 elif c.backend is None:
                     raise CommandRefusedError('bridge is not configured: no backend')
                 c.backend.set_drill(request.data, c.interlocks.drill_limits() if request.data else None)
@@ -93,11 +107,11 @@ class CommandInterfaces:
         return response
 
     def _on_home(self, request, response):
-        """Drill off, reset faults whose cause is gone, Z up, then X-Y and tilts home."""
+        """Drill off, reset faults whose cause is gone, Z up, reference lost axes, then X-Y and tilts home."""
         c = self._control
         with c.lock:
             try:
-                c.require_active()
+                state = c.require_active()
                 c.take_motion('home requested')
                 c.backend.set_drill(False)
                 c.backend.clear_faults()
@@ -107,13 +121,45 @@ class CommandInterfaces:
         c.wait_for_tick(1.0)
         with c.lock:
             remaining = c.interlocks.reset()
-        success, message = self._motion.run(tuple(ak.HOME_Q), 1.0, 0.0, None)
+            state = c.state
+        success, message = True, ''
+        if not all(state.joints.referenced):
+            success, message = self._reference()
+        if success:
+            success, message = self._motion.run(tuple(ak.HOME_Q), 1.0, 0.0, None)
         if remaining:
             success = False
             message = f'{message}; faults still latched: {", ".join(str(f) for f in remaining)}'
         response.success, response.message = success, message
         self._log_outcome('home', success, message)
         return response
+
+    def _reference(self) -> tuple[bool, str]:
+        """Z retracted, then the backend's referencing run (hard stops); (success, message)."""
+        c = self._control
+        with c.lock:
+            retract = list(c.state.joints.position)
+        retract[0] = c.interlocks.config.limits.d1_max_m
+        success, message = self._motion.run(tuple(retract), 1.0, 0.0, None)
+        if not success:
+            return False, f'referencing not started: {message}'
+        with c.lock:
+            try:
+                c.backend.reference_axes()
+            except BackendError as exc:
+                return False, f'referencing refused: {exc}'
+            start_s = c.now_s
+        while True:
+            state = c.wait_for_tick(0.5)
+            with c.lock:
+                if state is None or not c.active:
+                    return False, 'referencing ended: bridge deactivated or backend closed'
+                if not c.backend.referencing:
+                    if all(state.joints.referenced):
+                        return True, 'axes referenced'
+                    return False, 'referencing ended with axes still unreferenced'
+                if c.now_s - start_s > _REFERENCING_TIMEOUT_S:
+                    return False, f'referencing not done within {_REFERENCING_TIMEOUT_S:g} s'
 
     def _on_inject_fault(self, request, response):
         """Inject a fault into the simulated machine."""
@@ -148,6 +194,32 @@ class CommandInterfaces:
         response.success, response.message = False, f'{what} refused: {exc}'
         self._logger.warning(response.message)
         return response
+
+    # ---------------------------------------------------------------- drill
+    def _on_drill_heartbeat(self, msg):
+        with self._heartbeat_lock:
+            self._heartbeats[bytes(msg.uuid)] = time.monotonic()
+
+    def _execute_drill(self, goal_handle):
+        """Run one drill goal (bounded, refused while moving; see ``drilling``)."""
+        goal = goal_handle.request
+        key = bytes(goal_handle.goal_id.uuid)
+        requester = _DrillRequester(goal_handle, self._heartbeats, self._heartbeat_lock, key)
+        try:
+            outcome = self._drilling.run(goal.duration, goal.until_feed_end, goal.timeout, requester)
+        finally:
+            with self._heartbeat_lock:
+                self._heartbeats.pop(key, None)
+        result = Drill.Result(success=outcome.success, message=outcome.message, drill_time=outcome.drill_time_s,
+                              feed_at_end=outcome.feed_at_end, peak_clamp_force=outcome.peak_clamp_force_n)
+        if goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        elif outcome.success:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        self._log_outcome('drill', outcome.success, outcome.message)
+        return result
 
     # ---------------------------------------------------------------- move_to
     def _execute_move(self, goal_handle):
@@ -196,6 +268,28 @@ class _MoveRequester:
             current=joint_vector_to_state(state.joints.position, to_stamp(state.joints.stamp_s),
                                           state.joints.velocity),
             remaining=remaining, clamp_force=state.load_cell.force_n))
+
+
+class _DrillRequester:
+    """A drill goal handle as the drill executor's requester: cancel flag, heartbeat age, feedback."""
+
+    def __init__(self, goal_handle, heartbeats, lock, key):
+        self._goal_handle, self._heartbeats, self._lock, self._key = goal_handle, heartbeats, lock, key
+        self._accepted_s = time.monotonic()
+
+    @property
+    def is_cancel_requested(self) -> bool:
+        return self._goal_handle.is_cancel_requested
+
+    def silent_for_s(self) -> float:
+        with self._lock:
+            last = self._heartbeats.get(self._key, self._accepted_s)
+        return time.monotonic() - last
+
+    def publish_feedback(self, state: MachineState, elapsed_s: float) -> None:
+        self._goal_handle.publish_feedback(Drill.Feedback(
+            feed=state.tool.feed_m, feed_at_end=state.tool.feed_at_end, elapsed=elapsed_s,
+            clamp_force=state.load_cell.force_n))
 
 
 def _goal_target(goal, state: MachineState, limits: ak.JointLimits) -> tuple[float, ...]:

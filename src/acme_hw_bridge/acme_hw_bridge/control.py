@@ -45,7 +45,7 @@ class ControlLoop:
     def __init__(self, logger, is_running: Callable[[], bool], on_backend_dead: Callable[[bool], None]):
         self.lock = threading.RLock()
         self._tick_done = threading.Condition(self.lock)
-        self._logger = logger
+        self.logger = logger
         self._is_running = is_running
         self._on_backend_dead = on_backend_dead
         self.backend: Backend | None = None
@@ -53,6 +53,8 @@ class ControlLoop:
         self.state: MachineState | None = None
         self.now_s = 0.0
         self.active = False               # commands accepted (lifecycle *active*)
+        self.motions_running = 0          # motion goals (move_to, home) running (a preempted one until it returns)
+        self.drilling = False             # a drill goal is running
         self.backend_dead = False
         self.last_reaction = 'none'
         self.motion_token = 0
@@ -119,7 +121,7 @@ class ControlLoop:
                     return
             except Exception as exc:  # a bug or a dead context must still end safe
                 if self._is_running():
-                    self._logger.error(f'control tick failed: {exc!r}')
+                    self.logger.error(f'control tick failed: {exc!r}')
                     with self.lock:
                         self._backend_failed(exc)
                 return
@@ -154,7 +156,7 @@ class ControlLoop:
     def _backend_failed(self, exc: Exception) -> None:
         reaction = self.make_safe(f'backend failed: {exc}')
         self.last_reaction = f'backend failed: {exc}: {reaction}'
-        self._logger.error(f'backend failed: {exc}; {reaction}; control loop stopped, deactivating '
+        self.logger.error(f'backend failed: {exc}; {reaction}; control loop stopped, deactivating '
                            '(cleanup and configure again to recover)')
         self.backend_dead = True
         was_active, self.active = self.active, False
@@ -163,7 +165,7 @@ class ControlLoop:
     def _react_to_fault(self, fault: Fault) -> None:
         reaction = self.make_safe(f'fault {fault}')
         self.last_reaction = f'{fault}: {reaction}'
-        self._logger.error(f'FAULT {fault}: {fault.message} -> {reaction}')
+        self.logger.error(f'FAULT {fault}: {fault.message} -> {reaction}')
 
     # ---------------------------------------------------------------- safe reaction
     def take_motion(self, reason: str) -> int:
@@ -182,7 +184,7 @@ class ControlLoop:
             backend.set_drill(False)
             backend.stop_motion()
         except BackendError as exc:
-            self._logger.error(f'{reason}: commands not delivered ({exc}); the devices\' watchdogs '
+            self.logger.error(f'{reason}: commands not delivered ({exc}); the devices\' watchdogs '
                                'turn the drill off and retract Z')
             reaction = 'drill off and Z retraction left to the device watchdogs (no communication)'
         else:
@@ -202,7 +204,7 @@ class ControlLoop:
         try:
             self.backend.command_joints(self.interlocks.safe_reaction(state))
         except (BackendError, ValueError) as exc:
-            self._logger.error(f'Z retraction not delivered: {exc}')
+            self.logger.error(f'Z retraction not delivered: {exc}')
 
     def retract_for_exit(self, reason: str, timeout_s: float) -> str:
         """With the loop stopped: make safe and drive the brake and Z retraction here, up to ``timeout_s`` wall s."""

@@ -6,7 +6,9 @@ from collections.abc import Mapping
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from .backend import MachineState
+from acme_msgs_py.joints import JOINT_NAMES
+
+from .backend import MachineState, Subsystem
 from .control import ControlLoop
 from .stamps import to_header
 
@@ -36,12 +38,17 @@ def diagnostic_array(control: ControlLoop, backend_name: str, state: MachineStat
             level, message = DiagnosticStatus.STALE, f'stale: no fresh sample for {health.age_s:.3f} s'
         else:
             level, message = DiagnosticStatus.OK, 'ok'
-        statuses.append(DiagnosticStatus(
-            level=level, name=f'bridge: {subsystem.value}', message=message, hardware_id='acme',
-            values=[KeyValue(key='age_s', value=f'{health.age_s:.4f}'),
-                    KeyValue(key='sample_rate_hz', value=f'{health.sample_rate_hz:.2f}'),
-                    KeyValue(key='stale', value=str(health.stale).lower()),
-                    KeyValue(key='faults', value=', '.join(str(f) for f in health.faults))]))
+        values = [KeyValue(key='age_s', value=f'{health.age_s:.4f}'),
+                  KeyValue(key='sample_rate_hz', value=f'{health.sample_rate_hz:.2f}'),
+                  KeyValue(key='stale', value=str(health.stale).lower()),
+                  KeyValue(key='faults', value=', '.join(str(f) for f in health.faults))]
+        if subsystem is Subsystem.SERVOS:
+            lost = [name for name, known in zip(JOINT_NAMES, state.joints.referenced) if not known]
+            values.append(KeyValue(key='referenced', value='false' if lost else 'true'))
+            if lost and level == DiagnosticStatus.OK:
+                level, message = DiagnosticStatus.WARN, f'not referenced (home them): {", ".join(lost)}'
+        statuses.append(DiagnosticStatus(level=level, name=f'bridge: {subsystem.value}', message=message,
+                                         hardware_id='acme', values=values))
     faults = interlocks.active_faults
     values = [KeyValue(key='lifecycle', value='active' if control.active else 'inactive'),
               KeyValue(key='backend', value=backend_name),
@@ -52,9 +59,17 @@ def diagnostic_array(control: ControlLoop, backend_name: str, state: MachineStat
         values += [KeyValue(key=f'{topic}_rate_hz', value=f'{rate:.2f}'),
                    KeyValue(key=f'{topic}_jitter_s', value=f'{jitter:.5f}')]
     for device, details in control.backend.diagnostics().items():
+        # One status per device, with its own hardware_id: ERROR while disconnected or stale.
+        if details.get('connected') == 'false':
+            level, message = DiagnosticStatus.ERROR, f'{backend_name}: disconnected ({details.get("last_error", "")})'
+        elif details.get('stale') == 'true':
+            level, message = DiagnosticStatus.ERROR, f'{backend_name}: stale (no fresh reply)'
+        else:
+            level, message = DiagnosticStatus.OK, backend_name
         statuses.append(DiagnosticStatus(
-            level=DiagnosticStatus.OK, name=f'bridge: backend {device}', message=backend_name,
-            hardware_id='acme', values=[KeyValue(key=k, value=str(v)) for k, v in details.items()]))
+            level=level, name=f'bridge: backend {device}', message=message,
+            hardware_id=f'acme/{device}' + (f' {details["port"]}' if 'port' in details else ''),
+            values=[KeyValue(key=k, value=str(v)) for k, v in details.items()]))
     statuses.append(DiagnosticStatus(
         level=DiagnosticStatus.ERROR if faults else DiagnosticStatus.OK, name='bridge: node',
         message=('faults: ' + ', '.join(str(f) for f in faults) + f' ({control.last_reaction})')

@@ -6,8 +6,9 @@ Whoever sends a command, it passes here before it reaches the backend:
   (per joint, from ``speed_scale`` x the hardware maximum, scaled so that all joints arrive
   together);
 - no X-Y or tilt motion while the nose is pressed onto the panel (refused when commanded, and a
-  ``contact_while_moving`` fault when contact appears during such a motion), and no motion at all
-  while the drill runs;
+  ``contact_while_moving`` fault when contact appears during such a motion), nor with Z less than
+  ``xy_clearance_m`` above the last contact, and no motion at all while the drill runs;
+- no motion of an axis whose reference is lost (a servo reboot or power loss: home first);
 - every move that lowers Z is guarded at the maximum clamp force at least, and every guarded
   descent is bounded: it slows near the force so that the peak stays within
   ``press_overshoot_fraction`` of it and never above the maximum clamp force;
@@ -98,6 +99,14 @@ class InterlockConfig:
     drill_max_on_s : float
         Longest the drill may stay on before ``drill_timeout``, s of backend time. Default 30 s:
         well above the sequencer's 5 s drill time and its 15 s feed-sensor timeout.
+    xy_clearance_m : float
+        X-Y and tilt moves only with Z at least this above the last contact (the highest d1 at which
+        the nose touched), m. Default 0.002: below the sequencer's 3 mm retract between holes.
+    drill_requester_timeout_s : float
+        Wall seconds without a heartbeat from a drill goal's client after which the drill is turned
+        off (the client crashed or hangs). Default 0.8 s: with one control tick and the drill's own
+        switch-off, a requester that disappears has the drill stopped within 1 s, and a loaded host's
+        scheduling hiccups (a few hundred ms) do not stop a healthy drill.
     press_overshoot_fraction : float
         Bounded press: the guarded descent slows near the force so that one load-cell sample's
         travel plus the stop adds at most this fraction of the target. Default 0.04: within the
@@ -121,6 +130,8 @@ class InterlockConfig:
     z_sync_tolerance_m: float = 0.001
     retracted_clearance_m: float = 0.002
     drill_max_on_s: float = 30.0
+    xy_clearance_m: float = 0.002
+    drill_requester_timeout_s: float = 0.8
     press_overshoot_fraction: float = 0.04
     contact_stiffness_n_per_m: float = 2.77e6
 
@@ -131,7 +142,8 @@ class InterlockConfig:
         for name in ('clamp_force_threshold_n', 'max_clamp_force_n', 'contact_force_n',
                      'attach_threshold_pa', 'state_timeout_s', 'noise_limit_n',
                      'z_sync_tolerance_m', 'retracted_clearance_m', 'drill_max_on_s',
-                     'press_overshoot_fraction', 'contact_stiffness_n_per_m'):
+                     'xy_clearance_m', 'drill_requester_timeout_s', 'press_overshoot_fraction',
+                     'contact_stiffness_n_per_m'):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
                 raise ValueError(f'{name}: expected a finite value > 0, got {value!r}')
@@ -242,6 +254,8 @@ class Interlocks:
         self._noise_n = 0.0
         self._vacuum_armed = False
         self._drill_on_since_s: float | None = None
+        self.last_contact_d1_m: float | None = None    # highest d1 of the latest contact
+        self._in_contact = False
         self._stamps = {s: collections.deque() for s in Subsystem}
 
     # ---------------------------------------------------------------- supervision
@@ -268,6 +282,7 @@ class Interlocks:
         self._record_stamps(state)
         self._arm_vacuum(state, now_s)
         self._time_drill(state)
+        self._track_contact(state)
         new: list[Fault] = []
         for fault in self._present_faults(state, now_s):
             key = (fault.code, fault.target)
@@ -380,11 +395,21 @@ class Interlocks:
             raise CommandRefusedError(
                 f'nose is pressed onto the panel (clamp force {state.load_cell.force_n:.0f} N, '
                 f'd1 {current[0]:.4f} m): no X-Y or tilt motion until Z is retracted')
+        clear_d1 = None if self.last_contact_d1_m is None else self.last_contact_d1_m + c.xy_clearance_m
+        if any(moves[1:]) and clear_d1 is not None and current[0] < clear_d1 - _POSITION_TOLERANCE:
+            raise CommandRefusedError(
+                f'Z at d1 {current[0]:.4f} m, less than xy_clearance_m {c.xy_clearance_m * 1e3:g} mm above the last '
+                f'contact (d1 {self.last_contact_d1_m:.4f} m): no X-Y or tilt motion until Z is at {clear_d1:.4f} m')
         if lowers_z and self._latched:
             raise CommandRefusedError(f'fault latched ({self._fault_names()}): Z may only retract; '
                                       'call home once the cause is gone')
         if any(self.is_stale(state, s, self._now_s) for s in (Subsystem.SERVOS, Subsystem.Z_ACTUATORS)):
             raise CommandRefusedError('joint states are stale: no motion on an unknown position')
+        lost = [name for name, moving, known in zip(('z',) + _SERVO_JOINT_LABELS, moves, state.joints.referenced)
+                if moving and not known]
+        if lost:
+            raise CommandRefusedError(f'axes not referenced ({", ".join(lost)}): a servo reboot or power loss reset '
+                                      'its turn count; home to reference them')
         scale = speed_scale or 1.0
         speeds = synchronised_velocities(current, target, [scale * v for v in c.max_velocity])
         guard = stop_at_clamp_force_n if stop_at_clamp_force_n > 0.0 else (c.max_clamp_force_n if lowers_z else 0.0)
@@ -414,10 +439,12 @@ class Interlocks:
             raise CommandRefusedError(f'drill refused: clamp force {state.load_cell.force_n:.0f} N below the '
                                       f'threshold {self.config.clamp_force_threshold_n:.0f} N')
 
-    def drill_limits(self) -> DrillLimits:
-        """The bounds a drill-on command carries to the device (the I/O board enforces them itself)."""
+    def drill_limits(self, max_on_s: float | None = None) -> DrillLimits:
+        """The bounds a drill-on command carries to the device (the I/O board enforces them itself);
+        the on-time limit is ``drill_max_on_s`` or, when given, the shorter ``max_on_s``."""
         c = self.config
-        return DrillLimits(c.drill_max_on_s, c.clamp_force_threshold_n, c.clamp_force_threshold_n - c.clamp_hysteresis_n,
+        on_s = min(max_on_s, c.drill_max_on_s) if max_on_s else c.drill_max_on_s
+        return DrillLimits(on_s, c.clamp_force_threshold_n, c.clamp_force_threshold_n - c.clamp_hysteresis_n,
                            c.attach_threshold_pa)
 
     def check_vacuum(self, state: MachineState, on: bool) -> None:
@@ -488,6 +515,14 @@ class Interlocks:
             self._vacuum_armed = False
         elif all(self.cups_attached(state)) and not self.is_stale(state, Subsystem.VACUUM, now_s):
             self._vacuum_armed = True
+
+    def _track_contact(self, state: MachineState) -> None:
+        """The highest d1 at which the nose touched in the latest contact (a new contact replaces it)."""
+        touching = self.load_cell_trusted(state) and state.load_cell.force_n >= self.config.contact_force_n
+        d1 = state.joints.position[0]
+        if touching:
+            self.last_contact_d1_m = d1 if not self._in_contact else max(d1, self.last_contact_d1_m)
+        self._in_contact = touching
 
     def _time_drill(self, state: MachineState) -> None:
         """Start of the current drill-on period: the stamp of the first sample showing it on."""

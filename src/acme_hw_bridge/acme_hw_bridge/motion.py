@@ -66,8 +66,19 @@ class MotionExecutor:
         """Drive to ``target`` in safe phases; returns (success, message)."""
         c = self._control
         with c.lock:
+            if c.drilling:
+                return False, 'move_to refused: a drill goal is running: no motion while drilling'
             token = c.take_motion('preempted by a newer motion command')
             state = c.state
+            c.motions_running += 1
+        try:
+            return self._run_phases(token, state, target, speed_scale, stop_force_n, requester)
+        finally:
+            with c.lock:
+                c.motions_running -= 1
+
+    def _run_phases(self, token, state, target, speed_scale, stop_force_n, requester):
+        c = self._control
         phases = move_phases(state.joints.position, target)
         force = 0.0
         for index, phase_target in enumerate(phases):

@@ -25,9 +25,10 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profi
 from rcl_interfaces.msg import SetParametersResult
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
+from unique_identifier_msgs.msg import UUID
 
 import acme_kinematics as ak
-from acme_msgs_py.action import DrillSequence, MoveTo
+from acme_msgs_py.action import Drill, DrillSequence, MoveTo
 from acme_msgs_py.conversions import joint_state_to_vector
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
@@ -116,6 +117,9 @@ class SequencerNode(Node):
         # The execute callback runs as an executor task, outside its server's group.
         replies = MutuallyExclusiveCallbackGroup()
         self._move = LockedActionClient(self, MoveTo, 'move_to', callback_group=MutuallyExclusiveCallbackGroup())
+        # The bridge's drill action: its goal stays alive only while we send its UUID (see _drill).
+        self._drill_action = LockedActionClient(self, Drill, 'drill', callback_group=MutuallyExclusiveCallbackGroup())
+        self._drill_heartbeat = self.create_publisher(UUID, 'drill/heartbeat', 10)
         self._service_clients = {name: self.create_client(kind, name, callback_group=replies) for name, kind in
                                  (('vacuum', SetBool), ('drill', SetBool), ('home', Trigger),
                                   ('kinematics/ipk_batch', BatchInverseKinematics))}
@@ -394,25 +398,41 @@ class SequencerNode(Node):
                 TILT_A: hole.q[TILT_A]}
 
     def _drill(self, job):
-        reply = self._call('drill', SetBool.Request(data=True), check=False)
-        if not reply.success:
-            raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}')
-        on_s = self._now_s()  # after the answer: the solenoid is on for at least the drill time
+        """One hole with the bridge's drill action: it times the drill, ends it and answers once the drill is off."""
+        feed_end = self.settings.drill_end != 'time'
+        goal = Drill.Goal(duration=float(job.drill_time_s), until_feed_end=feed_end,
+                          timeout=float(self.settings.drill_timeout_s) if feed_end else 0.0)
+        if not self._discovered(self._drill_action.server_is_ready):
+            raise _Interrupt(Event.BRIDGE_LOST, 'drill action server not available')
+        handle = self._await(self._drill_action.send_goal_async(goal), 'drill goal', job)
+        if not handle.accepted:
+            raise _Interrupt(Event.BRIDGE_FAULT, 'drill goal not accepted by the bridge')
+        # Heartbeats from a thread of their own (wall clock, 20 Hz), not an executor timer that busy
+        # callbacks could delay: the bridge stops the drill of a requester silent for 0.8 s.
+        ended = threading.Event()
+        heartbeat = UUID(uuid=list(handle.goal_id.uuid))
+
+        def beat():
+            while not ended.wait(0.05):
+                self._drill_heartbeat.publish(heartbeat)
+        threading.Thread(target=beat, name='drill-heartbeat', daemon=True).start()
+        on_s = self._now_s()
         try:
-            if self.settings.drill_end == 'time':
-                self._wait(lambda: False, job.drill_time_s, 'drilling', job, timeout_event=None)
-            else:
-                minimum = on_s + job.drill_time_s
-                self._wait(lambda: self._plant.tool is not None and self._plant.tool.feed_at_end
-                           and self._now_s() >= minimum, self.settings.drill_timeout_s, 'feed-stroke end', job,
-                           timeout_event=Event.BRIDGE_FAULT)
+            outcome = self._await(handle.get_result_async(), 'drilling', job, timeout_event=Event.BRIDGE_FAULT,
+                                  timeout_s=job.drill_time_s + self.settings.drill_timeout_s + 1.0)
+        except _Interrupt:
+            handle.cancel_goal_async()
+            raise
         finally:
+            ended.set()
             job.drill_time_s_measured = self._now_s() - on_s
-        self._call('drill', SetBool.Request(data=False))
-        drill_time_s = self._now_s() - on_s
-        # Z moves only once the machine itself reports the drill off.
-        self._wait(lambda: self._plant.tool is not None and not self._plant.tool.drill_on, 1.0, 'drill off', job)
-        return {'peak_clamp_force_n': self._plant.peak_clamp_force_n, 'drill_time_s': drill_time_s}
+        result = outcome.result
+        if not result.success:
+            refused = result.message.startswith('drill refused')
+            raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {result.message}' if refused
+                             else f'drill stopped: {result.message}')
+        return {'peak_clamp_force_n': self._plant.peak_clamp_force_n, 'drill_time_s': result.drill_time}
+
 
     def _make_safe(self, job):
         """Drill off, stop any move, Z fully retracted; only a lost bridge interrupts this."""

@@ -31,6 +31,7 @@ from acme_hw_bridge import backend as api
 from acme_hw_bridge.serial import io_board as proto
 from acme_hw_bridge.serial.config import SerialConfig
 from acme_hw_bridge.serial.dynamixel import BridgePortHandler, DynamixelBus, DynamixelCommError, OperatingMode
+from acme_hw_bridge.serial.homing import HomingRun
 from acme_hw_bridge.serial.io_link import IoBoardLink, IoBoardRefused, IoBoardTimeout
 from acme_hw_bridge.serial.port import Backoff, open_serial_port
 from acme_hw_bridge.serial.tolerance import ErrorTolerance
@@ -169,7 +170,7 @@ class SerialBackend(api.Backend):
         servo_goals = {}
         for joint, target, speed_limit, hardware_max in zip(self._joints, goal.position[1:], goal.max_velocity[1:],
                                                             self.config.dynamixel_max_velocity):
-            shaft_rad = joint.to_shaft(target)
+            shaft_rad = self._to_shaft(joint, target)
             if abs(shaft_rad) > _MAX_SHAFT_RAD:
                 raise ValueError(f'{joint.joint_name}: target expected within +-{joint.to_joint(_MAX_SHAFT_RAD):.3g} '
                                  f'(256 turns of extended position mode), got {target}')
@@ -192,7 +193,7 @@ class SerialBackend(api.Backend):
                                                             self.config.dynamixel_max_acceleration):
                     stop_at = position + velocity * age_s + velocity * abs(velocity) / (2 * accel)
                     speed = self._servo_goals.get(joint.servo_id, (0.0, 1.0))[1]
-                    goals[joint.servo_id] = (joint.to_shaft(stop_at), speed)
+                    goals[joint.servo_id] = (self._to_shaft(joint, stop_at), speed)
                 self._servo_goals = goals
             if self._board_measured is not None:
                 self._z_command = (self._board_measured[0], self._z_command[1], 0.0, 0.0, 0.0)
@@ -215,13 +216,20 @@ class SerialBackend(api.Backend):
         """Advance the heartbeat every SetOutputs carries: the board's watchdog is fed only while it moves."""
         with self._lock:
             self._heartbeat = (self._heartbeat + 1) & 0xFFFF
+            self._loop_feeding = True
 
     def clear_faults(self):
         """Reboot servos with a hardware error (torque back on where they stand), clear board faults,
-        reset the error counters; done by each device's worker at its next cycle."""
+        reset the error counters; done by each device's worker at its next cycle, waited for (a few
+        cycles at most) so that the faults read next show what the clear left."""
         self._require_open()
         with self._lock:
-            self._servo_link.clear_requested = self._board_link.clear_requested = True
+            for link in self._links:
+                link.cleared.clear()
+                link.clear_requested = True
+        deadline = time.monotonic() + 5 * self.config.cycle_period_s + self.config.io_board_reply_timeout_s
+        for link in self._links:
+            link.cleared.wait(max(0.0, deadline - time.monotonic()))
 
     # -- worker -----------------------------------------------------------------------------
     def _run(self, link, cycle):
@@ -229,10 +237,13 @@ class SerialBackend(api.Backend):
         next_cycle = time.monotonic()
         while not self._stop.is_set():
             started = time.perf_counter()
+            clearing = link.clear_requested
             try:
                 cycle()
             except Exception as error:   # a bug must not leave a dead worker behind plausible state
                 self._worker_failed(link, error)
+            if clearing:
+                link.cleared.set()
             link.cycle_durations_s.append(time.perf_counter() - started)
             link.cycles += 1
             if self._servo_measured is not None and self._board_measured is not None and \
@@ -281,9 +292,10 @@ class SerialBackend(api.Backend):
         positions, velocities, efforts = [], [], []
         for joint in self._joints:
             sample = samples[joint.servo_id]
-            positions.append(joint.to_joint(sample.position_rad))
+            positions.append(joint.to_joint(sample.position_rad) + self._corrections[joint.servo_id])
             velocities.append(sample.velocity_rad_s * joint.scale)
             efforts.append(sample.torque_n_m / joint.scale)
+        self._step_homing(positions, stamp)
         with self._lock:
             self._servo_measured = (tuple(positions), tuple(velocities), tuple(efforts), stamp)
             link.stale = False
@@ -377,11 +389,17 @@ class SerialBackend(api.Backend):
             self._state, stamp_s=max(servo_stamp, board_stamp),
             joints=api.JointSample((d1,) + positions, (z_velocity,) + velocities,
                                    (self._state.load_cell.force_n,) + efforts, min(servo_stamp, board_stamp),
-                                   stale=self._servo_link.stale or self._board_link.stale))
+                                   stale=self._servo_link.stale or self._board_link.stale,
+                                   referenced=(True,) + tuple(joint.servo_id not in self._unreferenced
+                                                              for joint in self._joints)))
 
     def _outputs(self, clear_fault=False, z_command=None):
         """The SetOutputs of the current commands (lock held): Z, valves, drill bounds, heartbeat."""
         target_m, speed_m_s, guard_n, peak_n, stiffness = z_command or self._z_command
+        if not self._loop_feeding:
+            # From open until the bridge's control loop first feeds the watchdog (configure), the
+            # worker does: nothing can run then (no drill, no commands accepted).
+            self._heartbeat = (self._heartbeat + 1) & 0xFFFF
         limits = self._drill_limits if self._drill_on else None
         return proto.SetOutputs(
             self._io.next_seq(), target_m, speed_m_s, guard_n, drill_valve=limits is not None,
@@ -392,6 +410,48 @@ class SerialBackend(api.Backend):
             drill_hold_clamp_n=limits.hold_clamp_force_n if limits else 0.0,
             drill_min_vacuum_pa=limits.min_vacuum_pa if limits else 0.0)
 
+    # -- referencing ------------------------------------------------------------------------
+    def reference_axes(self):
+        """Start homing the servo axes against their hard stops (``serial.homing``); progress in
+        :attr:`referencing`, the result in ``JointSample.referenced``. Z must be retracted first."""
+        self._require_open()
+        with self._lock:
+            self._homing_requested = True
+
+    @property
+    def referencing(self):
+        """Whether a homing run is going on (requested or running)."""
+        return self._homing_requested or self._homing is not None
+
+    def _to_shaft(self, joint, value):
+        return joint.to_shaft(value - self._corrections[joint.servo_id])
+
+    def _step_homing(self, positions, stamp):
+        """Servo worker: start a requested homing run, feed it, apply its corrections when done."""
+        ids = [joint.servo_id for joint in self._joints]
+        if self._homing_requested:
+            self._bus.set_current_limit(ids, self.config.dynamixel_homing_current_fraction)
+            with self._lock:     # `referencing` stays true from the request to the end of the run
+                self._homing = HomingRun(self.config.dynamixel_homing_stops, self.config.dynamixel_homing_speed,
+                                         stamp)
+                self._homing_requested = False
+        if self._homing is None:
+            return
+        goals = self._homing.step(positions, stamp)
+        if self._homing.done:
+            for joint, correction in zip(self._joints, self._homing.corrections):
+                self._corrections[joint.servo_id] += correction
+                positions[ids.index(joint.servo_id)] += correction
+            self._bus.set_current_limit(ids, 1.0)
+            with self._lock:
+                self._unreferenced.clear()
+                self._servo_goals = {}     # hold where they are, in the corrected frame
+                self._homing = None
+            return
+        with self._lock:
+            self._servo_goals = {joint.servo_id: (self._to_shaft(joint, goals[i][0]), goals[i][1] / abs(joint.scale))
+                                 for i, joint in enumerate(self._joints)}
+
     # -- connection management --------------------------------------------------------------
     def _connect_servos(self, link):
         link.open_port(self.config.dynamixel_port, self.config.dynamixel_baud_rate, self.config.lock_dir)
@@ -399,10 +459,14 @@ class SerialBackend(api.Backend):
                                  [joint.servo_id for joint in self._joints])
         accelerations = {joint.servo_id: accel / abs(joint.scale)
                          for joint, accel in zip(self._joints, self.config.dynamixel_max_acceleration)}
-        modes = {joint.servo_id: OperatingMode.EXTENDED_POSITION for joint in self._joints}
+        # Current-based position: multi-turn like extended position, with a current limit for homing.
+        modes = {joint.servo_id: OperatingMode.CURRENT_BASED_POSITION for joint in self._joints}
         self._bus.setup(modes, self.config.dynamixel_watchdog_timeout_s, accelerations)
+        self._bus.set_current_limit(list(modes), 1.0)     # a homing run cut short left it lowered
         with self._lock:
+            self._homing = None          # a lost bus ends a homing run: home again
             self._servo_goals = {}     # hold where measured: never resume a goal from before the loss
+            self._unreferenced.update(self._bus.started_unpowered)
 
     def _connect_board(self, link):
         link.open_port(self.config.io_board_port, self.config.io_board_baud_rate, self.config.lock_dir)
@@ -499,6 +563,8 @@ class SerialBackend(api.Backend):
                 continue
             try:
                 self._bus.reboot(joint.servo_id)
+                with self._lock:
+                    self._unreferenced.add(joint.servo_id)     # the reboot reset its turn count
                 self._servo_link.disconnect()   # setup() on reconnect re-enables torque at the present position
             except (DynamixelCommError, *_PORT_ERRORS) as error:
                 self._servo_link.last_error = f'{self._servo_link.name}: reboot failed: {error}'
@@ -522,7 +588,7 @@ class SerialBackend(api.Backend):
                     request = self._outputs(z_command=(d1, self.config.z_max_speed_m_s, 0.0, 0.0, 0.0))
                 self._io.transact(request)
             elif self._servo_measured is not None:
-                self._bus.write_goals({joint.servo_id: (joint.to_shaft(position), 1.0)
+                self._bus.write_goals({joint.servo_id: (self._to_shaft(joint, position), 1.0)
                                        for joint, position in zip(self._joints, self._servo_measured[0])})
         except (DynamixelCommError, IoBoardTimeout, IoBoardRefused, *_PORT_ERRORS):
             pass
@@ -539,10 +605,15 @@ class SerialBackend(api.Backend):
             tool=api.ToolSample(False, math.nan, False, 0.0, stale=True))
         self._faults = {}
         self._servo_goals = {}
+        self._unreferenced = set()   # servo IDs whose turn count was lost (reboot, power loss) since homing
+        self._corrections = {joint.servo_id: 0.0 for joint in self._joints}   # from homing: true - mapped
+        self._homing_requested = False
+        self._homing = None
         self._z_command = (self.config.z_stroke_m, self.config.z_max_speed_m_s, 0.0, 0.0, 0.0)
         self._drill_on = self._vacuum_on = False
         self._drill_limits = None
         self._heartbeat = 0
+        self._loop_feeding = False
         self.board_info = None       # the board's ConfigAck: versions, reset cause, boot count
         self.board_status = None     # its latest Status
         self._servo_measured = self._board_measured = None
@@ -625,6 +696,7 @@ class _Link:
         self.last_success_s = math.inf     # time of the last good exchange (now_s), inf before the first
         self.watchdog_rearms = 0
         self.clear_requested = False       # clear_faults() asked; the worker does it at its next cycle
+        self.cleared = threading.Event()   # ... and sets this once that cycle is done
         self.cycles = 0
         self.cycle_durations_s = collections.deque(maxlen=1000)
         self._next_attempt_s = 0.0

@@ -30,6 +30,9 @@ class SerialConfig:
     dynamixel_offsets: tuple = (0.0, 0.0, 0.0, 0.0)  # joint value at shaft angle 0 (m, m, rad, rad)
     dynamixel_max_velocity: tuple = (0.062, 0.062, 0.576, 0.576)       # m/s, m/s, rad/s, rad/s
     dynamixel_max_acceleration: tuple = (0.5, 0.5, 3.0, 3.0)            # m/s^2, m/s^2, rad/s^2, rad/s^2
+    dynamixel_homing_stops: tuple = (0.0, 0.0, -0.20944, -0.20944)    # X m, Y m, tilt B, tilt A rad at the low stops
+    dynamixel_homing_speed: tuple = (0.010, 0.1)                       # m/s (X-Y), rad/s (tilts)
+    dynamixel_homing_current_fraction: float = 0.3                     # of the current limit while homing
     dynamixel_latency_s: float = 0.008
     dynamixel_watchdog_timeout_s: float = 0.5
     dynamixel_comm_error_tolerance: int = 3
@@ -51,7 +54,7 @@ class SerialConfig:
 
     def __post_init__(self):
         for name in ('dynamixel_servo_ids', 'dynamixel_offsets', 'dynamixel_max_velocity',
-                     'dynamixel_max_acceleration'):
+                     'dynamixel_max_acceleration', 'dynamixel_homing_stops'):
             value = tuple(getattr(self, name))
             object.__setattr__(self, name, value)
             if len(value) != len(SERVO_JOINTS):
@@ -67,6 +70,13 @@ class SerialConfig:
         for name in ('dynamixel_max_velocity', 'dynamixel_max_acceleration'):
             if not all(v > 0 for v in getattr(self, name)):
                 raise ValueError(f'{_param(name)}: expected values > 0, got {getattr(self, name)}')
+        object.__setattr__(self, 'dynamixel_homing_speed', tuple(self.dynamixel_homing_speed))
+        if len(self.dynamixel_homing_speed) != 2 or not all(v > 0 for v in self.dynamixel_homing_speed):
+            raise ValueError(f'{_param("dynamixel_homing_speed")}: expected 2 speeds > 0 (X-Y m/s, tilts rad/s), '
+                             f'got {self.dynamixel_homing_speed}')
+        if not 0.0 < self.dynamixel_homing_current_fraction <= 1.0:
+            raise ValueError(f'{_param("dynamixel_homing_current_fraction")}: expected (0, 1], '
+                             f'got {self.dynamixel_homing_current_fraction}')
         if self.dynamixel_tilt_gear_ratio == 0:
             raise ValueError(f'{_param("dynamixel_tilt_gear_ratio")}: expected non-zero, got 0')
         if not 0.0 <= self.dynamixel_watchdog_timeout_s <= 2.54:

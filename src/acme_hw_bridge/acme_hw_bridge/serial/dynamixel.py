@@ -32,6 +32,7 @@ class ADDR:
     TORQUE_ENABLE = (64, 1)
     HARDWARE_ERROR_STATUS = (70, 1)
     BUS_WATCHDOG = (98, 1)
+    GOAL_CURRENT = (102, 2)         # current-based position mode: the current (torque) limit
     PROFILE_ACCELERATION = (108, 4)
     PROFILE_VELOCITY = (112, 4)
     GOAL_POSITION = (116, 4)
@@ -77,6 +78,7 @@ POSITION_RAD_PER_UNIT = 2 * math.pi / 4096
 VELOCITY_RAD_S_PER_UNIT = 0.229 * 2 * math.pi / 60          # 0.229 rev/min
 ACCELERATION_RAD_S2_PER_UNIT = 214.577 * 2 * math.pi / 3600  # 214.577 rev/min^2
 BUS_WATCHDOG_UNIT_S = 0.020
+CURRENT_LIMIT_UNITS = 1193          # X-series Current Limit default (address 38), 2.69 mA units
 STATUS_ALERT_BIT = 0x80
 SERVO_MODELS = {model.model_number: model for model in (
     ServoModel('XM430-W350', 1020, 2.69e-3, 4.1 / 2.3),
@@ -224,6 +226,7 @@ class DynamixelBus:
         self.packets = sdk.PacketHandler(2.0)
         self.models = {}
         self.watchdog_units = 0
+        self.started_unpowered = []     # IDs whose torque was off at the last setup (turn count lost)
         self._sync_read = _SyncReadKeepingErrors(self.port, self.packets, *ADDR.STATE_BLOCK)
         for servo_id in self.servo_ids:
             self._sync_read.addParam(servo_id)
@@ -232,7 +235,10 @@ class DynamixelBus:
     def setup(self, operating_modes, watchdog_timeout_s, profile_acceleration_rad_s2=0.0):
         """Ping and identify every servo, set its mode and acceleration, enable torque and the watchdog.
 
-        Torque comes on at the present position (goal = present), so nothing moves.
+        A servo already in its mode with the torque on keeps it (a reconnect does not let the axis
+        go limp): its goal is set to the present position and its watchdog re-armed. The torque
+        goes off only for an Operating Mode (EEPROM) write, which happens only when the value
+        differs. Torque comes on at the present position (goal = present), so nothing moves.
 
         Parameters
         ----------
@@ -254,14 +260,23 @@ class DynamixelBus:
         watchdog_units = round(watchdog_timeout_s / BUS_WATCHDOG_UNIT_S)
         if not 0 <= watchdog_units <= 127:
             raise ValueError(f'watchdog_timeout_s: expected 0..{127 * BUS_WATCHDOG_UNIT_S:g}, got {watchdog_timeout_s}')
+        self.started_unpowered = []
         for servo_id in self.servo_ids:
             model_number = self._ping(servo_id)
             if model_number not in SERVO_MODELS:
                 raise ValueError(f'servo {servo_id}: expected a model in {sorted(SERVO_MODELS)}, got {model_number}')
             self.models[servo_id] = SERVO_MODELS[model_number]
-            self._write(servo_id, ADDR.TORQUE_ENABLE, 0)
+            torque_on = self._read1(servo_id, ADDR.TORQUE_ENABLE)
+            if not torque_on:
+                # Torque off: powered up or rebooted since anyone enabled it, so its turn count
+                # started again within one turn (multi-turn position modes).
+                self.started_unpowered.append(servo_id)
             self._write(servo_id, ADDR.BUS_WATCHDOG, 0)   # also clears a tripped watchdog (-1)
-            self._write(servo_id, ADDR.OPERATING_MODE, int(operating_modes[servo_id]))
+            if self._read1(servo_id, ADDR.OPERATING_MODE) != int(operating_modes[servo_id]):
+                # An EEPROM write: only when the value differs, and only with the torque off.
+                if torque_on:
+                    self._write(servo_id, ADDR.TORQUE_ENABLE, 0)
+                self._write(servo_id, ADDR.OPERATING_MODE, int(operating_modes[servo_id]))
             self._write(servo_id, ADDR.PROFILE_ACCELERATION,
                         round(_per_servo(profile_acceleration_rad_s2, servo_id) / ACCELERATION_RAD_S2_PER_UNIT))
         self.hold_position()
@@ -269,6 +284,11 @@ class DynamixelBus:
         for servo_id in self.servo_ids:
             self._write(servo_id, ADDR.TORQUE_ENABLE, 1)
             self._write(servo_id, ADDR.BUS_WATCHDOG, watchdog_units)
+
+    def set_current_limit(self, servo_ids, fraction):
+        """Goal Current of each servo to ``fraction`` (0, 1] of its model's current limit (mode 5 only)."""
+        for servo_id in servo_ids:
+            self._write(servo_id, ADDR.GOAL_CURRENT, max(1, round(fraction * CURRENT_LIMIT_UNITS)))
 
     def rearm_tripped_watchdogs(self):
         """Re-arm the bus watchdog of every servo where it tripped (it then refuses goals silently).
@@ -364,6 +384,10 @@ class DynamixelBus:
         """Disable torque on every servo (best effort: the watchdog covers a dead bus)."""
         for servo_id in self.servo_ids:
             self._write(servo_id, ADDR.TORQUE_ENABLE, 0)
+
+    def _read1(self, servo_id, address):
+        return self._check(servo_id, f'read address {address[0]}',
+                           *self.packets.read1ByteTxRx(self.port, servo_id, address[0]))
 
     def _write(self, servo_id, address, value):
         start, size = address

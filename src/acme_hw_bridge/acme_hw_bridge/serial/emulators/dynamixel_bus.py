@@ -32,6 +32,7 @@ _WATCHDOG_TRIPPED = 0xFF
 _DEFAULT_VELOCITY_LIMIT_UNITS = 200     # used when Profile Velocity is 0 (unlimited): ~48 rev/min
 _CURRENT_UNITS_PER_RAD_S = 20.0        # friction-like current rise with speed, arbitrary but plausible
 _MAX_STEP_S = 0.002
+_CURRENT_LIMIT_UNITS = 1193             # XM430 Current Limit default (3.2 A): Goal Current 0 means this
 
 
 def crc16_dynamixel(data):
@@ -86,6 +87,10 @@ class EmulatedServo:
     load_current_a: float = 0.05
     silent: bool = False
     alert_replies: int = 0     # status packets sent with the Alert bit
+    # Physical shaft angle minus the angle the servo reports. Extended position mode counts turns
+    # only while powered: a reboot or a power cycle starts the count again within one turn.
+    turn_offset_rad: float = 0.0
+    blocked: bool = False      # pushed against an end stop of the mechanism (see DynamixelBusEmulator.stage)
 
     def __post_init__(self):
         self.table = bytearray(_TABLE_BYTES)
@@ -148,9 +153,11 @@ class EmulatedServo:
 
     def refresh_present(self):
         """Write the present values into the control table before a read."""
-        self.put(ADDR.PRESENT_POSITION, round(self.position_rad / POSITION_RAD_PER_UNIT))
+        self.put(ADDR.PRESENT_POSITION, round((self.position_rad - self.turn_offset_rad) / POSITION_RAD_PER_UNIT))
         self.put(ADDR.PRESENT_VELOCITY, round(self.velocity_rad_s / VELOCITY_RAD_S_PER_UNIT))
         current_units = self.load_current_a / 2.69e-3 + _CURRENT_UNITS_PER_RAD_S * abs(self.velocity_rad_s)
+        if self.blocked:    # against a stop the position loop drives the current up to Goal Current
+            current_units = self.get(ADDR.GOAL_CURRENT) or _CURRENT_LIMIT_UNITS
         self.put(ADDR.PRESENT_CURRENT, round(current_units) if self.torque_on else 0)
         self.put(ADDR.PRESENT_TEMPERATURE, 35)
 
@@ -170,7 +177,7 @@ class EmulatedServo:
             return ERR_RESULT_FAIL   # no torque with a hardware error latched
         self.table[start:start + len(data)] = data
         if writes_goal:
-            self.goal_rad = self.get(ADDR.GOAL_POSITION) * POSITION_RAD_PER_UNIT
+            self.goal_rad = self.get(ADDR.GOAL_POSITION) * POSITION_RAD_PER_UNIT + self.turn_offset_rad
         if start <= torque_start < start + len(data):
             self.goal_rad = self.position_rad if data[torque_start - start] == 0 else self.goal_rad
         if self.table[ADDR.BUS_WATCHDOG[0]] != _WATCHDOG_TRIPPED:
@@ -178,8 +185,10 @@ class EmulatedServo:
         return 0
 
     def reboot(self):
-        """Clear the hardware error and volatile settings, as a power cycle does."""
+        """Clear the hardware error and volatile settings, as a power cycle does; the turn count
+        starts again: the present position reads within one turn [0, 2 pi)."""
         self.table[_EEPROM_END:] = bytes(_TABLE_BYTES - _EEPROM_END)
+        self.turn_offset_rad = self.position_rad - self.position_rad % (2 * math.pi)
         self.goal_rad = self.position_rad
         self.velocity_rad_s = 0.0
         self.watchdog_tripped.clear()
@@ -195,9 +204,10 @@ class DynamixelBusEmulator(PtyDevice):
     servos : iterable of EmulatedServo
     """
 
-    def __init__(self, link_path, servos, tick_period_s=0.002):
+    def __init__(self, link_path, servos, tick_period_s=0.002, stage=None):
         super().__init__(link_path, tick_period_s)
         self.servos = {servo.servo_id: servo for servo in servos}
+        self.stage = stage      # the mechanism's end stops: stage.constrain(servos) after each step
         self._buffer = bytearray()
         self._last_tick_s = time.monotonic()
         self.crc_errors = 0
@@ -210,6 +220,11 @@ class DynamixelBusEmulator(PtyDevice):
             servo.put(ADDR.HARDWARE_ERROR_STATUS, int(error_bits))
             servo.put(ADDR.TORQUE_ENABLE, 0)
             servo.goal_rad = servo.position_rad
+
+    def power_cycle(self, servo_id):
+        """One servo loses power and comes back (a loose connector): torque off, RAM cleared, turn count lost."""
+        with self._lock:
+            self.servos[servo_id].reboot()
 
     def set_silent(self, servo_id, silent=True):
         """Make one servo stop answering (a broken daisy-chain cable)."""
@@ -249,6 +264,8 @@ class DynamixelBusEmulator(PtyDevice):
         self._last_tick_s = now_s
         for servo in self.servos.values():
             servo.advance(now_s, dt_s)
+        if self.stage is not None:
+            self.stage.constrain(self.servos)
 
     # -- internals --------------------------------------------------------------------------
     def _handle_packet(self, packet):

@@ -14,12 +14,15 @@ import time
 import acme_kinematics as ak
 
 from acme_hw_bridge import backend as api
+from acme_hw_bridge.serial.dynamixel import ADDR, OperatingMode
 from acme_hw_bridge.serial.emulators.dynamixel_bus import DynamixelBusEmulator, EmulatedServo
 from acme_hw_bridge.serial.emulators.io_board import IoBoardEmulator
+from acme_hw_bridge.serial.emulators.stage import AcmeStage
 from acme_hw_bridge.serial.config import SerialConfig
 
 __all__ = ['EmulatedMachine', 'emulated_machine', 'wait_until', 'fed_watchdog', 'press_and_attach', 'DRILL_LIMITS']
 
+STAGE_X_M, STAGE_Y_M = (0.0, 0.302), (0.0, 0.237)    # the carriage's travel between its end stops (3.4)
 # Timing for a shared 2-core test machine: short enough for fast tests, long enough not to flake.
 TEST_TIMING = dict(dynamixel_latency_s=0.02, io_board_reply_timeout_s=0.05, io_board_watchdog_timeout_s=1.0,
                    reconnect_initial_s=0.02, reconnect_max_s=0.2, open_timeout_s=3.0)
@@ -53,7 +56,11 @@ def emulated_machine(directory, home_q=tuple(ak.HOME_Q), **config_overrides):
                              'z_stroke_m': home_q[0], **config_overrides})
     servos = [EmulatedServo(joint.servo_id, position_rad=joint.to_shaft(q))
               for joint, q in zip(config.servo_joints(), home_q[1:])]
-    dynamixel = DynamixelBusEmulator(config.dynamixel_port, servos)
+    for servo in servos:   # powered and set up by an earlier run: the turn count holds
+        servo.put(ADDR.OPERATING_MODE, int(OperatingMode.CURRENT_BASED_POSITION))
+        servo.put(ADDR.TORQUE_ENABLE, 1)
+    dynamixel = DynamixelBusEmulator(config.dynamixel_port, servos, stage=AcmeStage(
+        config.servo_joints(), STAGE_X_M, STAGE_Y_M, (config.dynamixel_homing_stops[2], -config.dynamixel_homing_stops[2])))
     io_board = IoBoardEmulator(config.io_board_port, z_stroke_m=home_q[0])
     with dynamixel, io_board:
         yield EmulatedMachine(dynamixel, io_board, config)
