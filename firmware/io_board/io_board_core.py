@@ -154,10 +154,9 @@ class _Framer:
         self.buffer += data
         frames = []
         while True:
-            start = self.buffer.find(bytes((SOF,)))
-            if start < 0:
-                self.buffer = bytearray()
-                return frames
+            start = 0          # an index loop: MicroPython's bytearray has no find()
+            while start < len(self.buffer) and self.buffer[start] != SOF:
+                start += 1
             if start:
                 self.buffer = self.buffer[start:]
             if len(self.buffer) < 2:
