@@ -3,15 +3,17 @@
 SHELL := /bin/bash
 VENV := .venv
 PY := $(VENV)/bin/python
-PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description
+PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description acme_recorder acme_ur
 INTERFACE_SOURCES := $(wildcard src/acme_msgs_py/msg/*.msg src/acme_msgs_py/srv/*.srv \
 	src/acme_msgs_py/action/*.action src/acme_msgs_py/acme_msgs_py/*.py) \
 	src/acme_msgs_py/CMakeLists.txt src/acme_msgs_py/package.xml $(wildcard config/*.yaml)
 ABS_VENV = $(abspath $(VENV))
+UPSTREAM_INTERFACES := tf2_msgs ur_msgs ur_dashboard_msgs
+UPSTREAM_SOURCES := $(shell find src/upstream_interfaces -type f)
 
 .PHONY: env interfaces demo test bench clean
 
-env: $(VENV)/.installed $(VENV)/.interfaces
+env: $(VENV)/.installed $(VENV)/.interfaces $(VENV)/.upstream_interfaces
 
 $(VENV)/.installed: requirements.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py)
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -20,17 +22,40 @@ $(VENV)/.installed: requirements.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py)
 		$(foreach p,$(PACKAGES),-e src/$(p))
 	touch $@
 
+# $(call build_interfaces,NAME,SOURCE_DIR): configure, build and install a rosidl package into the venv.
+define build_interfaces
+	mkdir -p build
+	AMENT_PREFIX_PATH=$(ABS_VENV) CMAKE_PREFIX_PATH=$(ABS_VENV) cmake -S $(2) \
+		-B build/$(1) -DCMAKE_INSTALL_PREFIX=$(ABS_VENV) -DBUILD_TESTING=OFF \
+		-DPython3_EXECUTABLE=$(ABS_VENV)/bin/python \
+		-DCMAKE_PROJECT_INCLUDE=$(abspath tools/drop_missing_includes.cmake) > build/$(1)-cmake.log \
+		|| { cat build/$(1)-cmake.log; exit 1; }
+	cmake --build build/$(1) -j2 > build/$(1)-build.log || { tail -50 build/$(1)-build.log; exit 1; }
+	cmake --install build/$(1) > build/$(1)-install.log
+endef
+
 # The interface package is a plain ament_cmake/rosidl package; here it installs into the venv.
 $(VENV)/.interfaces: $(VENV)/.installed $(INTERFACE_SOURCES) tools/drop_missing_includes.cmake
-	mkdir -p build
-	AMENT_PREFIX_PATH=$(ABS_VENV) CMAKE_PREFIX_PATH=$(ABS_VENV) cmake -S src/acme_msgs_py \
-		-B build/acme_msgs_py -DCMAKE_INSTALL_PREFIX=$(ABS_VENV) -DBUILD_TESTING=OFF \
-		-DPython3_EXECUTABLE=$(ABS_VENV)/bin/python \
-		-DCMAKE_PROJECT_INCLUDE=$(abspath tools/drop_missing_includes.cmake) > build/cmake.log \
-		|| { cat build/cmake.log; exit 1; }
-	cmake --build build/acme_msgs_py -j2 > build/build.log || { tail -50 build/build.log; exit 1; }
-	cmake --install build/acme_msgs_py > build/install.log
+	$(call build_interfaces,acme_msgs_py,src/acme_msgs_py)
 	touch $@
+
+# tf2_msgs, ur_msgs, ur_dashboard_msgs (not on PyPI): built from their upstream definitions
+# (src/upstream_interfaces, COLCON_IGNOREd) only where the system lacks them; a package that imports
+# from outside the venv (a sourced ROS install) is the system's, and is used as it is.
+$(VENV)/.upstream_interfaces: $(VENV)/.installed $(UPSTREAM_SOURCES) tools/drop_missing_includes.cmake
+	@set -e; for name in $(UPSTREAM_INTERFACES); do \
+		if $(PY) -c "import importlib.util as u, sys; s = u.find_spec('$$name'); \
+			sys.exit(0 if s and not s.origin.startswith(sys.prefix) else 1)" 2>/dev/null; then \
+			echo "$$name: the system's"; \
+		else \
+			echo "$$name: building from src/upstream_interfaces/$$name"; \
+			$(MAKE) --no-print-directory build-upstream-$$name; \
+		fi; \
+	done
+	touch $@
+
+build-upstream-%:
+	$(call build_interfaces,$*,src/upstream_interfaces/$*)
 
 interfaces: $(VENV)/.interfaces
 

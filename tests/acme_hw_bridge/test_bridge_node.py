@@ -20,6 +20,7 @@ from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
 import acme_kinematics as ak
+from acme_description import URDF_JOINT_NAMES, axis_coordinates
 from acme_hw_bridge.bridge_node import BridgeNode, BridgeSettings
 from acme_hw_bridge.interlocks import InterlockConfig
 from acme_hw_bridge.sim import SimConfig
@@ -35,7 +36,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
 NAMESPACE_PREFIX = '/bridge_test'
-TOPIC_TYPES = {'joint_states': JointState, 'clamp_force': ClampForce, 'vacuum': VacuumState,
+TOPIC_TYPES = {'joint_states': JointState, 'motor_states': JointState, 'clamp_force': ClampForce, 'vacuum': VacuumState,
                'tool_state': ToolState, 'tcp_pose': PoseStamped, '/diagnostics': DiagnosticArray, '/clock': Clock}
 PANEL_D1_M = 0.070          # nose meets the panel 6 mm below the retracted position
 PRESS_D1_M = 0.060          # guarded press target, below the panel
@@ -214,8 +215,11 @@ def test_state_topics_are_published_at_their_rates_with_sample_stamps(graph):
     assert _rate_hz(graph.messages('vacuum', since)) == pytest.approx(20.0, rel=0.15)
     assert _rate_hz(graph.messages('tool_state', since)) == pytest.approx(20.0, rel=0.15)
     js = graph.messages('joint_states', since)[-1]
-    assert list(js.name) == list(JOINT_NAMES)
-    np.testing.assert_allclose(js.position, ak.HOME_Q, atol=1e-9)
+    assert list(js.name) == list(URDF_JOINT_NAMES)             # the URDF's joints, axis coordinates
+    np.testing.assert_allclose(js.position, axis_coordinates(ak.HOME_Q), atol=1e-9)
+    motors = graph.messages('motor_states', since)[-1]
+    assert list(motors.name) == list(JOINT_NAMES)              # the motors as measured
+    np.testing.assert_allclose(motors.position, ak.HOME_Q, atol=1e-9)
     pose = graph.messages('tcp_pose', since)[-1]
     assert pose.header.frame_id == 'acme_base'
     np.testing.assert_allclose([pose.pose.position.x, pose.pose.position.y, pose.pose.position.z],

@@ -95,7 +95,7 @@ class Client:
         self.drill_starts = []       # q at each drill-on edge
         self.handshakes = []
         self._condition = threading.Condition()
-        node.create_subscription(JointState, 'joint_states', self._on_joints, qos_profile_sensor_data)
+        node.create_subscription(JointState, 'motor_states', self._on_joints, qos_profile_sensor_data)
         # Reliable (the bridge publishes reliably): a dropped sample could hide a short drill-on edge.
         node.create_subscription(ToolState, 'tool_state', self._on_tool, 50)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,

@@ -7,7 +7,8 @@ import pytest
 from catkin_pkg.package import parse_package
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-PACKAGES = ['acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'acme_sequencer', 'acme_avc', 'acme_description']
+PACKAGES = ['acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'acme_sequencer', 'acme_avc', 'acme_description',
+            'acme_recorder', 'acme_ur']
 PYTHON_PACKAGES = PACKAGES[1:]
 
 
@@ -54,7 +55,7 @@ def test_imported_ros_packages_are_declared(name):
     ros_packages = {'rclpy', 'acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'sensor_msgs', 'geometry_msgs',
                     'diagnostic_msgs', 'std_srvs', 'std_msgs', 'rosgraph_msgs', 'lifecycle_msgs',
                     'builtin_interfaces', 'rcl_interfaces', 'action_msgs', 'acme_avc', 'acme_description', 'tf2_msgs',
-                    'ur_msgs', 'ur_dashboard_msgs'}
+                    'ur_msgs', 'ur_dashboard_msgs', 'acme_sequencer', 'acme_recorder'}
     imported = set()
     for source in (ROOT / 'src' / name / name).rglob('*.py'):
         for node in ast.walk(ast.parse(source.read_text())):

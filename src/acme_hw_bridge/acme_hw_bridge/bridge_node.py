@@ -7,10 +7,13 @@ Without ``autostart`` the node waits in *unconfigured* for a lifecycle manager
 
 Topics published (relative names, so they land in the graph's namespace), from *configure* on:
 
-- ``joint_states`` (sensor_msgs/JointState): the five joints of ``acme_msgs_py.joints.JOINT_NAMES``,
-  m and rad, at ``joint_state_rate_hz`` (default 100 Hz of backend time), stamped with the sample time;
-  effort[0] is the Z actuator force (N). Under a sim speed-up the loop's wall-clock cap
+- ``joint_states`` (sensor_msgs/JointState): the five joints of the URDF (``acme_description``:
+  ``acme_z``, ``acme_y``, ``acme_x``, ``acme_tilt_b``, ``acme_tilt_a``) in axis coordinates (d1, Y, X,
+  theta4, theta5), m and rad, at ``joint_state_rate_hz`` (default 100 Hz of backend time), stamped with
+  the sample time; effort[0] is the Z actuator force (N). Under a sim speed-up the loop's wall-clock cap
   (``max_loop_rate_hz``) bounds it: about 20 Hz of sim time at 10 x real time.
+- ``motor_states`` (sensor_msgs/JointState): the same sample as the motors measure it, in the names
+  of ``acme_msgs_py.joints.JOINT_NAMES`` (d1, CoreXY belt travels LA and LB, tilts): what the sequencer reads.
 - ``tcp_pose`` (geometry_msgs/PoseStamped, frame ``acme_base``): ``acme_kinematics.fpk`` of the
   same sample, same rate.
 - ``clamp_force`` (acme_msgs_py/ClampForce): one message per HX711 sample (10 or 80 Hz), plus a

@@ -1,7 +1,7 @@
 """The bridge's state topics and their schedule: what each control tick publishes.
 
 Created at *configure* and destroyed at *cleanup* (:class:`StatePublishers`): ``joint_states``
-and ``tcp_pose`` at ``joint_state_rate_hz`` of backend time (missed slots caught up, never a
+(URDF joint names, axis coordinates), ``motor_states`` (the motors as measured) and ``tcp_pose`` at ``joint_state_rate_hz`` of backend time (missed slots caught up, never a
 sample twice), one ``clamp_force`` per load-cell sample (plus ``stale`` ones at the status rate
 while none arrives), ``vacuum`` and ``tool_state`` at ``status_rate_hz``, ``/diagnostics`` every
 ``diagnostics_period_s`` and, sim backend only, ``/clock`` at ``clock_rate_hz`` of wall time.
@@ -19,6 +19,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 import acme_kinematics as ak
+from acme_description.joint_states import axis_joint_state
 from acme_msgs_py.conversions import joint_vector_to_state, matrix_to_pose
 from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
 
@@ -46,12 +47,13 @@ class StatePublishers:
         self._node, self._control, self._settings = node, control, settings
         backend = control.backend
         self._js_pub = node.create_publisher(JointState, 'joint_states', 10)
+        self._motor_pub = node.create_publisher(JointState, 'motor_states', 10)
         self._tcp_pub = node.create_publisher(PoseStamped, 'tcp_pose', 10)
         self._force_pub = node.create_publisher(ClampForce, 'clamp_force', 50)
         self._vacuum_pub = node.create_publisher(VacuumState, 'vacuum', 10)
         self._tool_pub = node.create_publisher(ToolState, 'tool_state', 10)
         self._diag_pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self._publishers = [self._js_pub, self._tcp_pub, self._force_pub, self._vacuum_pub,
+        self._publishers = [self._js_pub, self._motor_pub, self._tcp_pub, self._force_pub, self._vacuum_pub,
                             self._tool_pub, self._diag_pub]
         self._clock_pub = None
         self.time_factor = 1.0
@@ -112,7 +114,8 @@ class StatePublishers:
     def _publish_joints(self, state: MachineState) -> None:
         joints = state.joints
         stamp = to_stamp(joints.stamp_s)
-        self._js_pub.publish(joint_vector_to_state(joints.position, stamp, joints.velocity, joints.effort))
+        self._motor_pub.publish(joint_vector_to_state(joints.position, stamp, joints.velocity, joints.effort))
+        self._js_pub.publish(axis_joint_state(joints.position, stamp, joints.velocity, joints.effort))
         if joints.position != self._tcp_cache[0]:    # at rest the pose need not be computed again
             self._tcp_cache = (joints.position, matrix_to_pose(ak.fpk(np.asarray(joints.position))))
         pose = PoseStamped(pose=self._tcp_cache[1])

@@ -1,8 +1,8 @@
 """`acme-cell`: the whole ACME graph in simulation, launch-free, drilling the shipped sample grid.
 
-Starts three processes in the namespace (default ``/acme``), each with ``/clock:=<ns>/clock``:
-the bridge (sim backend, autostart, ``sim.real_time_factor`` = ``--speed``), the kinematics node and
-the sequencer; then plays the cell in this process: a simulated cobot/PLC that answers the
+Starts four processes in the namespace (default ``/acme``), each with ``/clock:=<ns>/clock``:
+the bridge (sim backend, autostart, ``sim.real_time_factor`` = ``--speed``), the kinematics node,
+the state publisher (/tf, /tf_static, robot_description) and the sequencer; then plays the cell in this process: a simulated cobot/PLC that answers the
 ``cell_handshake`` (confirms placement on READY_FOR_PLACEMENT, releases after DONE) while the drill
 client sends the job and shows its progress. Prints the per-hole table and the cycle-time summary,
 writes the run report, stops the graph (Ctrl-C cancels the job safely first).
@@ -32,7 +32,7 @@ def _config(name):
 
 
 class GraphProcesses:
-    """The bridge, kinematics and sequencer nodes of one ACME graph, each in its own process.
+    """The bridge, kinematics, state publisher and sequencer nodes of one ACME graph, each in its own process.
 
     Parameters
     ----------
@@ -65,6 +65,7 @@ class GraphProcesses:
         self._spawn('bridge', 'acme_hw_bridge.bridge_node', 'bridge.yaml',
                     {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)), **self.extra_bridge_params})
         self._spawn('kinematics', 'acme_kinematics.kinematics_node', 'kinematics.yaml', {})
+        self._spawn('state_publisher', 'acme_description.state_publisher', 'description.yaml', {})
         self.start_sequencer()
         return self
 

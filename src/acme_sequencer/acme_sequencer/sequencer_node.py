@@ -96,7 +96,7 @@ class SequencerNode(Node):
         self._waiting_wall_s = 0.0
         work = ReentrantCallbackGroup()
         state = MutuallyExclusiveCallbackGroup()
-        self.create_subscription(JointState, 'joint_states', self._on_joints, qos_profile_sensor_data,
+        self.create_subscription(JointState, 'motor_states', self._on_joints, qos_profile_sensor_data,
                                  callback_group=state)
         self.create_subscription(ClampForce, 'clamp_force', self._on_clamp, qos_profile_sensor_data,
                                  callback_group=state)

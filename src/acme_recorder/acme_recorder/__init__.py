@@ -1,0 +1,1 @@
+"""Job recordings of the ACME graph: rosbag2 directories with MCAP storage."""

@@ -1,0 +1,85 @@
+"""`acme-record`: record the ACME graph to rosbag2/MCAP directories, on demand or one per job.
+
+    acme-record                               # one bag now, until Ctrl-C: runs/recordings/<time>/
+    acme-record --duration 60 -o runs/cell    # one bag of 60 s (wall) in runs/cell/<time>/
+    acme-record --per-job                     # one bag per drilling job, <job_id>-<time>/, until Ctrl-C
+
+Records joint and motor states, clamp force, vacuum, tool state, TCP pose, /tf and /tf_static,
+the cell handshake, AVC telemetry, /diagnostics, the drill_sequence action's feedback and status,
+and the job's journal records (``<ns>/journal``). On a ROS install ``ros2 bag info DIR`` and
+``ros2 bag play DIR`` read the result (MCAP storage plugin); Foxglove opens the .mcap file.
+(``ros2 run acme_recorder record`` on a ROS install.)
+
+Exit status: 0 recorded and closed, 2 bad arguments or parameters.
+"""
+import argparse
+import sys
+import threading
+import time
+
+__all__ = ['main']
+VERSION = '0.1.0'
+
+
+def _parse_args(argv):
+    parser = argparse.ArgumentParser(prog='acme-record', description=__doc__.split('\n\n')[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     epilog='exit status: 0 recorded and closed, 2 bad arguments or parameters')
+    parser.add_argument('-o', '--output-dir', default='runs/recordings', help='where bags go (default runs/recordings)')
+    parser.add_argument('--per-job', action='store_true', help='one bag per drilling job instead of one now')
+    parser.add_argument('--name', default='', help='bag directory name (default: the start time)')
+    parser.add_argument('--duration', type=float, help='stop after this many wall seconds (default: Ctrl-C)')
+    parser.add_argument('--journal-dir', default='', help="the sequencer's journal directory "
+                        '(default $ACME_JOURNAL_DIR or ~/.local/state/acme/journal)')
+    parser.add_argument('--namespace', default='/acme', help='the ACME graph namespace (default /acme)')
+    parser.add_argument('--use-sim-time', action='store_true', help='stamp with the graph clock <ns>/clock (sim)')
+    parser.add_argument('--version', action='version', version=f'%(prog)s {VERSION}')
+    return parser.parse_args(argv)
+
+
+def main(argv=None):
+    """Entry point of ``acme-record``."""
+    args = _parse_args(sys.argv[1:] if argv is None else argv)
+    if args.duration is not None and not args.duration > 0:
+        print('acme-record: --duration must be > 0', file=sys.stderr)
+        return 2
+    import rclpy
+    from rclpy.executors import MultiThreadedExecutor
+    from rclpy.parameter import Parameter
+
+    from acme_msgs_py.graph import graph_ros_args
+
+    from .recorder_node import Recorder
+
+    rclpy.init(args=graph_ros_args([], args.namespace))
+    overrides = [Parameter('output_dir', value=args.output_dir), Parameter('per_job', value=args.per_job),
+                 Parameter('journal_dir', value=args.journal_dir), Parameter('bag_name', value=args.name),
+                 Parameter('use_sim_time', value=args.use_sim_time)]
+    try:
+        recorder = Recorder(parameter_overrides=overrides)
+    except (ValueError, FileExistsError) as error:
+        print(f'acme-record: {error}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    executor = MultiThreadedExecutor(num_threads=2)
+    executor.add_node(recorder)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    try:
+        deadline = None if args.duration is None else time.monotonic() + args.duration
+        while deadline is None or time.monotonic() < deadline:
+            time.sleep(0.1)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        bags = recorder.stop()
+        executor.shutdown(timeout_sec=2.0)
+        recorder.destroy_node()
+        rclpy.try_shutdown()
+    for bag in bags:
+        print(f'acme-record: wrote {bag}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,4 @@
+string MANUAL = MANUAL
+string AUTOMATIC = AUTOMATIC
+
+string mode

@@ -1,0 +1,7 @@
+string PROGRAMMER = PROGRAMMER
+string OPERATOR = OPERATOR
+string NONE = NONE
+string LOCKED = LOCKED
+string RESTRICTED = RESTRICTED
+
+string role

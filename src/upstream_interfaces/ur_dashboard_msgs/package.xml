@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>ur_dashboard_msgs</name>
+  <version>3.8.0</version>
+  <description>ur_dashboard_msgs: the dashboard server's messages, services and action of the Universal Robots driver. Definitions reproduced unchanged from upstream for type compatibility (see ../SOURCES.md); built only where the system lacks the package.</description>
+  <maintainer email="maintainers@acme-cell.example.org">ACME cell maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <buildtool_depend>rosidl_default_generators</buildtool_depend>
+  <depend>action_msgs</depend>
+  <depend>builtin_interfaces</depend>
+  <exec_depend>rosidl_default_runtime</exec_depend>
+  <member_of_group>rosidl_interface_packages</member_of_group>
+
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>

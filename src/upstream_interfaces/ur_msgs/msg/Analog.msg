@@ -1,0 +1,6 @@
+uint8 CURRENT=0
+uint8 VOLTAGE=1
+
+uint8 pin
+uint8 domain # can be VOLTAGE or CURRENT
+float32 state
