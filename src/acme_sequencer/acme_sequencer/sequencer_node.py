@@ -12,6 +12,8 @@ Every goal is checked with batch IPK before anything moves. Faults and cancels f
 of :mod:`acme_sequencer.sequence`: drill off, Z retracted, the hole journalled, then the job stops
 or goes on. Wall-clock watchdogs catch a silent bridge, since sim time stops with it.
 """
+import hashlib
+import json
 import math
 import sys
 import threading
@@ -28,17 +30,19 @@ from std_srvs.srv import SetBool, Trigger
 
 import acme_kinematics as ak
 from acme_msgs_py.action import DrillSequence, MoveTo
-from acme_msgs_py.conversions import joint_state_to_vector, pose_to_matrix
+from acme_msgs_py.conversions import joint_state_to_vector
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
 from acme_msgs_py.msg import CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
 from acme_msgs_py.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
-from .job import plan_job
 from .journal import HoleJournal
+from .planning import retract_d1_m
+from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
-from .settings import SequencerSettings
+from .settings import SequencerSettings, software_version
+from .validation import JobRequest, MachineLimits, check_request, validate_job
 
 __all__ = ['SequencerNode', 'main']
 
@@ -49,9 +53,11 @@ _FIRST_TRY_WALL_S = 1.0  # wall time a service has to answer before the request 
 class _Interrupt(RuntimeError):
     """A phase's action ended by something other than success (mapped to a sequence Event)."""
 
-    def __init__(self, event, detail):
+    def __init__(self, event, detail, drill_came_on=None):
         super().__init__(f'{event.value}: {detail}')
         self.event, self.detail = event, detail
+        #: False when the bridge refused to switch the drill on (the hole was not drilled).
+        self.drill_came_on = drill_came_on
 
 
 class _PlantView:
@@ -85,6 +91,8 @@ class SequencerNode(Node):
         self.settings = SequencerSettings.from_mapping(
             {name: self.get_parameter(name).value for name in SequencerSettings().as_parameters()})
         self.add_on_set_parameters_callback(self.parameters_callback)
+        #: Joint limits and the bridge's interlocks every goal is validated against (config/*.yaml).
+        self.limits = MachineLimits.from_config()
         self._plant = _PlantView()
         self._goal_lock = threading.Lock()
         self._active_job = None
@@ -206,18 +214,48 @@ class SequencerNode(Node):
     # ---- the job -------------------------------------------------------------------------------
 
     def _run(self, goal_handle, goal):
+        journal = None
         try:
-            plan, journal = self._prepare(goal)
-        except (ValueError, _Interrupt) as error:
-            # The message names the pose and the limit (or the defect).
-            return self._refuse(goal_handle, goal.job_id, str(error))
-        threshold = goal.clamp_force_threshold or self.settings.clamp_force_threshold_n
-        drill_time = goal.drill_time or self.settings.drill_time_s
+            try:
+                journal = self._open_journal(goal)
+                validated = self._prepare(goal, journal)
+                journal.run_started(program=goal.program, program_hash=goal.program_hash, panel_id=goal.panel_id,
+                                    operator=goal.operator_name, software_version=software_version(),
+                                    config_hash=self._config_hash(), resume=goal.resume,
+                                    **validated.process.__dict__)
+            except (ValueError, OSError, _Interrupt) as error:
+                # The message names the hole's file and line, the field and the limit (or the defect).
+                reason = f'journal {error.filename or ""}: {error.strerror}' if isinstance(error, OSError) else str(error)
+                return self._refuse(goal_handle, goal.job_id, reason)
+            return self._run_validated(goal_handle, goal, validated, journal)
+        finally:
+            if journal is not None:
+                journal.release()
+
+    def _open_journal(self, goal):
+        """The goal's journal, locked for this node and checked against the goal (new job, or an explicit resume)."""
+        journal = HoleJournal(self.settings.journal_dir, goal.job_id)
+        journal.acquire(f'sequencer {self.get_fully_qualified_name()}')
+        try:
+            journal.check_goal(goal.resume)
+        except ValueError:
+            journal.release()
+            raise
+        return journal
+
+    def _config_hash(self):
+        """SHA-256 of the settings and limits a job runs with, for the journal and the run report."""
+        text = json.dumps({'settings': {k: str(v) for k, v in self.settings.as_parameters().items()},
+                           'limits': repr(self.limits)}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def _run_validated(self, goal_handle, goal, validated, journal):
+        plan, process = validated.plan, validated.process
         sequence = TaskSequence(plan.holes, plan.order, plan.preset, journal, goal.placement_confirmed,
                                 self.settings.attach_attempts, self.settings.max_consecutive_failures)
         self._sequence = sequence
         self._placement.clear()
-        job = _Job(goal_handle, goal.job_id, plan, sequence, threshold, drill_time, self._now_s())
+        job = _Job(goal_handle, goal.job_id, plan, sequence, process, self._now_s())
         self.get_logger().info(
             f'job {goal.job_id!r}: {len(plan.order)} holes to drill, {len(plan.preset)} decided before motion, '
             f'estimated {plan.estimate.total_s:.1f} s of drilling')
@@ -234,14 +272,13 @@ class SequencerNode(Node):
                 self.get_logger().warning(f'{interrupt} during {phase.value}')
                 phase = sequence.handle(interrupt.event, self._now_s(), interrupt.detail,
                                         peak_clamp_force_n=self._plant.peak_clamp_force_n,
-                                        drill_time_s=job.drill_time_s_measured)
+                                        drill_time_s=job.drill_time_s_measured,
+                                        drill_came_on=interrupt.drill_came_on)
                 if phase is Phase.SAFING:
                     job.drilling_announced = False
                     self._publish_handshake(CellHandshake.FAULT, goal.job_id, sequence.message)
-        if journal:
-            journal.close()
         self._feedback(job)
-        return self._finish(job)
+        return self._finish(job, journal)
 
     def _refuse(self, goal_handle, job_id, why):
         """Abort a goal before any motion, saying why."""
@@ -251,25 +288,26 @@ class SequencerNode(Node):
         goal_handle.abort()
         return result
 
-    def _prepare(self, goal):
-        """Check every pose with batch IPK and read the journal; returns (JobPlan, HoleJournal)."""
+    def _prepare(self, goal, journal):
+        """Validate the goal (acme_sequencer.validation, with batch IPK) and read the journal.
+
+        Returns a ValidatedJob; raises ValueError naming the hole's file, line and field.
+        """
+        request = JobRequest(goal.clamp_force_threshold, goal.drill_time, goal.retract, goal.skip_unreachable,
+                             goal.allow_large)
+        check_request(request, self.settings, self.limits)  # before asking the kinematics node anything
         if not goal.holes:
             raise ValueError('expected at least one hole in the goal, got none')
-        for name in ('clamp_force_threshold', 'drill_time'):
-            value = getattr(goal, name)
-            if not (math.isfinite(value) and value >= 0.0):
-                raise ValueError(f'{name}: expected >= 0 (0 = configured default), got {value}')
-        journal = HoleJournal(self.settings.journal_dir, goal.job_id)
-        matrices = np.array([pose_to_matrix(hole.pose) for hole in goal.holes])
         response = self._call('kinematics/ipk_batch', BatchInverseKinematics.Request(
             poses=[hole.pose for hole in goal.holes]))
         q = np.array([_joint_vector_or_nan(js) for js in response.joint_states]).reshape(-1, 5)
         # Tilts of each pose as the joints reach them (A = theta5 roll, B = theta4 pitch).
-        poses = np.column_stack([matrices[:, :3, 3], q[:, TILT_A], q[:, TILT_B]])
-        plan = plan_job([hole.id for hole in goal.holes], poses, q, response.reachability, self.settings,
-                        ak.HOME_Q, journal.resume_decisions, goal.skip_unreachable, goal.clamp_force_threshold,
-                        goal.drill_time)
-        return plan, journal
+        holes = [HolePose(hole.id, (hole.pose.position.x, hole.pose.position.y, hole.pose.position.z),
+                          float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source)
+                 for i, hole in enumerate(goal.holes)]
+        validated = validate_job(holes, request, self.settings, self.limits, journal.resume_decisions,
+                                 reach=lambda _: (q, response.reachability))
+        return validated
 
     def _wait_for_bridge(self):
         """True once the bridge's joint states arrive (wall-clock service timeout)."""
@@ -324,7 +362,7 @@ class SequencerNode(Node):
                 self._finish_move(job, handle)
             else:
                 # The bridge phases the move: Z up first if needed, then X-Y and tilts, then Z down.
-                self._move_joints(job, {Z: self._clear_d1(hole), **self._xy_tilt_targets(hole)})
+                self._move_joints(job, {Z: self._clear_d1(job, hole), **self._xy_tilt_targets(hole)})
         elif phase is Phase.CLAMPING:
             return self._clamp(job, hole)
         elif phase is Phase.DRILLING:
@@ -369,7 +407,7 @@ class SequencerNode(Node):
         The phase ends once Z is clear (measured); the next POSITIONING finishes the move, so the
         X-Y travel starts without another round trip (the tilts move with X-Y).
         """
-        retract_d1 = min(max(hole.q[Z], (following or hole).q[Z]) + self.settings.clearance_m, ak.HOME_Q[Z])
+        retract_d1 = retract_d1_m(hole.q[Z], (following or hole).q[Z], job.process.retract_clearance_m, ak.HOME_Q[Z])
         if following is None:
             self._move_joints(job, {Z: retract_d1})
             return
@@ -391,7 +429,7 @@ class SequencerNode(Node):
     def _drill(self, job):
         reply = self._call('drill', SetBool.Request(data=True), check=False)
         if not reply.success:
-            raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}')
+            raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}', drill_came_on=False)
         on_s = self._now_s()  # after the answer: the solenoid is on for at least the drill time
         try:
             if self.settings.drill_end == 'time':
@@ -422,7 +460,7 @@ class SequencerNode(Node):
         finally:
             job.safing = False
 
-    def _finish(self, job):
+    def _finish(self, job, journal):
         result = DrillSequence.Result()
         sequence = job.sequence
         results = sequence.ordered_results()
@@ -431,6 +469,11 @@ class SequencerNode(Node):
         result.drilled, result.failed = count[Outcome.DRILLED], count[Outcome.FAILED]
         result.skipped, result.unconfirmed = count[Outcome.SKIPPED], count[Outcome.UNCONFIRMED]
         result.success = sequence.phase is Phase.DONE and not result.failed and not result.unconfirmed
+        try:
+            journal.job_ended(sequence.phase.value, result.success, drilled=result.drilled, failed=result.failed,
+                              skipped=result.skipped, unconfirmed=result.unconfirmed)
+        except OSError as error:
+            self.get_logger().error(f'job {job.job_id!r}: its end could not be journalled ({error}); the holes are')
         summary = (f'{result.drilled} drilled, {result.failed} failed, {result.skipped} skipped, '
                    f'{result.unconfirmed} unconfirmed')
         if sequence.phase is Phase.DONE:
@@ -619,8 +662,9 @@ class SequencerNode(Node):
         return (f'cups not attached: {", ".join(cups)}; attach threshold {vacuum.attach_threshold / 1e3:.1f} kPa'
                 if cups else 'vacuum state stale')
 
-    def _clear_d1(self, hole):
-        return min(hole.q[Z] + self.settings.clearance_m, ak.HOME_Q[Z])
+    @staticmethod
+    def _clear_d1(job, hole):
+        return retract_d1_m(hole.q[Z], hole.q[Z], job.process.retract_clearance_m, ak.HOME_Q[Z])
 
     def _feedback(self, job):
         sequence = job.sequence
@@ -637,9 +681,8 @@ class SequencerNode(Node):
         if sequence.phase not in TERMINAL_PHASES:
             feedback.remaining_estimate = job.plan.estimate.remaining_s(sequence.done_count)
         feedback.message = sequence.message
-        finished = [r for r in sequence.results.values() if r.index in set(sequence.order)]
-        if finished:
-            feedback.last_result = self._hole_msg(max(finished, key=lambda r: r.end_s if r.end_s == r.end_s else -1))
+        if sequence.last_finished is not None:  # O(1): no scan of the holes per message
+            feedback.last_result = self._hole_msg(sequence.last_finished)
         job.goal_handle.publish_feedback(feedback)
 
     def _hole_msg(self, result):
@@ -677,9 +720,10 @@ def _joint_vector_or_nan(joint_state):
 class _Job:
     """What the node tracks of the running goal (beside the state machine)."""
 
-    def __init__(self, goal_handle, job_id, plan, sequence, threshold_n, drill_time_s, t0_s):
+    def __init__(self, goal_handle, job_id, plan, sequence, process, t0_s):
         self.goal_handle, self.job_id, self.plan, self.sequence = goal_handle, job_id, plan, sequence
-        self.threshold_n, self.drill_time_s, self.t0_s = threshold_n, drill_time_s, t0_s
+        self.process, self.t0_s = process, t0_s
+        self.threshold_n, self.drill_time_s = process.clamp_force_threshold_n, process.drill_time_s
         self.attached = False
         self.safing = False
         self.drilling_announced = False
