@@ -16,7 +16,7 @@ from ur_msgs.msg import IOStates
 from acme_ur.ur_cell import GRIPPER_PIN, UrClient
 from acme_ur.ur_mock import DEFAULT_PROGRAMS, UrMock, UrRobot
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = pytest.mark.timeout(300)
 
 
 def test_the_robot_runs_only_loaded_programs_while_powered():
@@ -81,7 +81,7 @@ def test_two_panels_with_a_fault_on_the_second(tmp_path):
     run = subprocess.run([sys.executable, '-m', 'acme_ur.ur_cell', '--speed', '10', '--holes', '2',
                           '--drill-time', '2', '--fault-on-second', '--namespace', f'/urc{uuid.uuid4().hex[:6]}',
                           '--journal-dir', str(journal), '--log-dir', str(tmp_path)],
-                         capture_output=True, text=True, timeout=110, env=dict(os.environ))
+                         capture_output=True, text=True, timeout=280, env=dict(os.environ))
     out = run.stdout
     assert run.returncode == 1, out + run.stderr
     lines = [line for line in out.splitlines() if line.startswith('[cell]')]

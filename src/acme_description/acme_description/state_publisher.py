@@ -7,7 +7,7 @@ on PyPI; on a ROS install it works as well: give it ``acme-description``'s outpu
 - subscribes ``joint_states`` (URDF joint names, axis coordinates: what the bridge publishes);
 - publishes on ``/tf`` the five moving joints' parent-to-child transforms, stamped with the joint
   state's stamp, and on ``/tf_static`` (latched) ``acme_mount -> acme_base`` and
-  ``acme_tilt_a_link -> acme_tcp``;
+  ``acme_tilt_a_link -> acme_tcp`` (the kinematic model's tool transform);
 - publishes the URDF on ``robot_description`` (std_msgs/String, latched), as robot_state_publisher does.
 
 Parameters (``config/description.yaml``): ``mount_xyz_m``, ``mount_rpy_rad``, ``frame_prefix``,
@@ -77,7 +77,8 @@ class StatePublisher(Node):
         self._tf_static.publish(TFMessage(transforms=[
             transform_message(matrix_from_xyz_rpy(settings.mount.xyz, settings.mount.rpy), prefix + MOUNT_LINK,
                               prefix + BASE_LINK, stamp),
-            transform_message(np.eye(4), prefix + LINK_NAMES[-1], prefix + TCP_LINK, stamp)]))
+            transform_message(np.asarray(geometry.tool_transform), prefix + LINK_NAMES[-1], prefix + TCP_LINK,
+                              stamp)]))
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, qos_profile_sensor_data)
         self._warned = False
         self.get_logger().info(f'publishing /tf for {list(URDF_JOINT_NAMES)} from joint_states, frame prefix '

@@ -117,13 +117,16 @@ class Recorder(Node):
     def _on_status(self, status_array):
         for status in status_array.status_list:
             goal = bytes(status.goal_info.goal_id.uuid)
+            if status.status in _ACTIVE and goal not in self._finished_goals and self._close_timer is not None:
+                self._close_timer.cancel()                     # the next job starts before the last one's bag closed
+                self._close_job(self._job['goal'])
             if status.status in _ACTIVE and self._job is None and goal not in self._finished_goals:
                 self._job = {'goal': goal, 'job_id': None, 'journal': None, 'offset': 0}
                 self._open(f'goal-{goal.hex()[:8]}-{_timestamp()}')
             elif status.status in _TERMINAL and self._job is not None and self._job['goal'] == goal \
                     and self._close_timer is None:
                 self._finished_goals.add(goal)
-                self._close_timer = threading.Timer(self.close_delay_s, self._close_job)
+                self._close_timer = threading.Timer(self.close_delay_s, self._close_job, args=(goal,))
                 self._close_timer.daemon = True
                 self._close_timer.start()
 
@@ -131,11 +134,13 @@ class Recorder(Node):
         self._job['job_id'] = job_id
         journal = self.journal_dir / f'{job_id}.jsonl'
         self._job['journal'] = journal
-        self._job['offset'] = journal.stat().st_size if journal.exists() else 0   # this run's records only
+        self._job['offset'] = _last_run_offset(journal)       # this run's records only (a resumed job has more)
         self._bag.custom_data['job_id'] = job_id
 
-    def _close_job(self):
+    def _close_job(self, goal):
         with self._lock:
+            if self._job is None or self._job['goal'] != goal:
+                return                                         # closed already (the next job started)
             self._close_timer = None
             self._poll_journal()
             job_id = self._job['job_id'] if self._job else None
@@ -199,6 +204,21 @@ class _TopicCallback:
 
     def __call__(self, data):
         self.recorder._on_message(self.topic, self.type_name, self.latched, data)
+
+
+def _last_run_offset(journal):
+    """Byte offset of the journal's last "run" record (the sequencer writes one as each run starts), else its end."""
+    if not journal.exists():
+        return 0
+    data, offset, start = journal.read_bytes(), 0, None
+    for line in data.splitlines(keepends=True):
+        try:
+            if json.loads(line).get('event') == 'run':
+                start = offset
+        except ValueError:
+            pass
+        offset += len(line)
+    return offset if start is None else start
 
 
 def _timestamp():

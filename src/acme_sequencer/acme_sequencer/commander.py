@@ -98,7 +98,8 @@ class AcmeCommander:
         self._handshake = None
         self._handshake_callback = handshake_callback
         self._feedback_callback = None
-        self._lost_after_s = float(lost_after_s)
+        self.lost_after_s = float(lost_after_s)
+        self._final_status = 0
         self._server_seen_s = time.monotonic()
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
@@ -125,7 +126,8 @@ class AcmeCommander:
 
     # -- jobs -------------------------------------------------------------------------------
     def drill_holes(self, holes, job_id, placement_confirmed=False, skip_unreachable=False,
-                    clamp_force_threshold_n=0.0, drill_time_s=0.0, feedback_callback=None, timeout_s=10.0):
+                    clamp_force_threshold_n=0.0, drill_time_s=0.0, feedback_callback=None, timeout_s=10.0,
+                    resume=False, **goal_fields):
         """Send a drilling job; True once the sequencer accepted it, False if refused or unanswered.
 
         Parameters
@@ -133,7 +135,9 @@ class AcmeCommander:
         holes : sequence of acme_sequencer.poses.HolePose
             E.g. ``load_poses(path)``; each has ``hole_id`` and ``transform()`` (TCP pose in {0}, m).
         job_id : str
-            Journal key: the same id resumes the job, never drilling a hole twice.
+            The job (one panel drilled with one program); names its journal. A new id unless ``resume``.
+        resume : bool
+            Continue the unfinished job ``job_id``: holes journalled drilled are never drilled again.
         placement_confirmed : bool
             The cell has placed ACME (no wait for ``confirm_placement``).
         clamp_force_threshold_n, drill_time_s : float
@@ -141,6 +145,9 @@ class AcmeCommander:
         feedback_callback : callable(DrillSequence.Feedback), optional
         timeout_s : float
             How long to wait for the goal's acceptance (wall s).
+        goal_fields
+            Any other field of the ``DrillSequence`` goal (``retract``, ``program``, ``program_hash``,
+            ``panel_id``, ``operator_name``, ``allow_large``); an unknown name raises TypeError.
         """
         from acme_msgs_py.action import DrillSequence
         from acme_msgs_py.conversions import matrix_to_pose
@@ -148,13 +155,20 @@ class AcmeCommander:
 
         goal = DrillSequence.Goal(job_id=str(job_id), skip_unreachable=bool(skip_unreachable),
                                   placement_confirmed=bool(placement_confirmed),
-                                  clamp_force_threshold=float(clamp_force_threshold_n), drill_time=float(drill_time_s))
-        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform())) for h in holes]
+                                  clamp_force_threshold=float(clamp_force_threshold_n), drill_time=float(drill_time_s),
+                                  resume=bool(resume))
+        for name, value in goal_fields.items():
+            if name not in goal.get_fields_and_field_types() or name == 'holes':
+                raise TypeError(f'drill_holes: unknown goal field {name!r}; the goal has '
+                                f'{sorted(goal.get_fields_and_field_types())}')
+            setattr(goal, name, value)
+        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform()), source=getattr(h, 'source', ''))
+                      for h in holes]
         with self._lock:
             if self._handle is not None and not self._job_finished():
                 raise RuntimeError('a job is still running: wait for is_task_complete() or cancel_task() first')
             self._handle, self._result_future, self._feedback, self._result = None, None, None, None
-            self._task_result = TaskResult.UNKNOWN
+            self._task_result, self._final_status = TaskResult.UNKNOWN, 0
             self._feedback_callback = feedback_callback
         sent = self._action.send_goal_async(goal, feedback_callback=self._on_feedback)
         if not _wait(sent, timeout_s) or not sent.result().accepted:
@@ -175,7 +189,7 @@ class AcmeCommander:
                 return True
             if self._action.server_is_ready():
                 self._server_seen_s = time.monotonic()
-            elif time.monotonic() - self._server_seen_s > self._lost_after_s:
+            elif time.monotonic() - self._server_seen_s > self.lost_after_s:
                 self._task_result = TaskResult.LOST
                 self._handle, self._result_future = None, None
                 return True
@@ -191,13 +205,26 @@ class AcmeCommander:
         return self.get_result()
 
     def cancel_task(self, timeout_s=5.0):
-        """Ask the sequencer to cancel the job (drill off, Z retracted, the hole journalled); True if accepted."""
+        """Ask the sequencer to cancel the job (drill off, Z retracted, the hole journalled); True if accepted.
+
+        ``timeout_s=0`` sends the request without waiting for the answer (True once sent; e.g. from a
+        signal handler).
+        """
         with self._lock:
             handle = self._handle
         if handle is None:
             return False
         future = handle.cancel_goal_async()
+        if timeout_s <= 0:
+            return True
         return _wait(future, timeout_s) and len(future.result().goals_canceling) > 0
+
+    def abandon_task(self):
+        """Stop following the running job (its sequencer is known to be gone): :meth:`get_result` is ``LOST``."""
+        with self._lock:
+            if self._handle is not None and not self._job_finished():
+                self._task_result = TaskResult.LOST
+                self._handle, self._result_future = None, None
 
     def get_feedback(self):
         """The job's latest ``DrillSequence.Feedback`` (hole, phase, clamp force, times), or None."""
@@ -215,9 +242,12 @@ class AcmeCommander:
 
     @property
     def status(self):
-        """action_msgs/GoalStatus value of the last job (0 = unknown, 2 executing, 4 succeeded, ...)."""
+        """action_msgs/GoalStatus value of the last job (0 = unknown, 2 executing, 4 succeeded, 5 canceled, 6 aborted)."""
+        self.is_task_complete()
         with self._lock:
-            return 0 if self._handle is None else self._handle.status
+            if self._final_status or self._handle is None:
+                return self._final_status
+            return self._handle.status
 
     # -- the cell ---------------------------------------------------------------------------
     def get_handshake(self):
@@ -240,7 +270,7 @@ class AcmeCommander:
             return False
         if self._result is None:
             response = future.result()
-            self._result = response.result
+            self._result, self._final_status = response.result, response.status
             self._task_result = {_STATUS_SUCCEEDED: TaskResult.SUCCEEDED if response.result.success
                                  else TaskResult.FAILED,
                                  _STATUS_CANCELED: TaskResult.CANCELED}.get(response.status, TaskResult.FAILED)

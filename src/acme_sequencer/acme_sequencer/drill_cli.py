@@ -116,7 +116,9 @@ class JobRun:
 
 
 class DrillClient:
-    """A small rclpy client of the sequencer (also used by ``acme-cell``, the tests and the benchmark).
+    """The drill command's client of the sequencer, on :class:`acme_sequencer.commander.AcmeCommander`
+    (also used by ``acme-cell``, the tests and the benchmark): one blocking :meth:`drill` that records
+    what the client saw (feedback events, the clamp-force trace) in a :class:`JobRun`.
 
     Parameters
     ----------
@@ -126,62 +128,41 @@ class DrillClient:
     """
 
     def __init__(self, namespace='/acme', node_name=None, context=None):
-        import rclpy
-        from rclpy.executors import MultiThreadedExecutor
-        from rclpy.node import Node
         from rclpy.qos import qos_profile_sensor_data
-        from std_srvs.srv import Trigger
 
-        from acme_msgs_py.action import DrillSequence
         from acme_msgs_py.msg import ClampForce
 
-        from .action_client import LockedActionClient
-        from acme_msgs_py.graph import graph_ros_args
+        from .commander import AcmeCommander
 
-        self.namespace = '/' + namespace.strip('/')
-        self._rclpy = rclpy
-        ros_args = graph_ros_args([], self.namespace)
-        self.node = Node(node_name or f'drill_{id(self) & 0xffffff:x}', cli_args=ros_args, context=context,
-                         use_global_arguments=False)
-        self._action = LockedActionClient(self.node, DrillSequence, 'drill_sequence')
-        self._confirm = self.node.create_client(Trigger, 'confirm_placement')
-        self._release = self.node.create_client(Trigger, 'release')
+        self.commander = AcmeCommander(namespace, node_name or f'drill_{id(self) & 0xffffff:x}', context=context)
+        self.namespace = self.commander.namespace
+        self.node = self.commander.node
         self._run = None
         self._lock = threading.Lock()
         self.node.create_subscription(ClampForce, 'clamp_force', self._on_clamp, qos_profile_sensor_data)
-        self._executor = MultiThreadedExecutor(num_threads=2, context=context)
-        self._executor.add_node(self.node)
-        self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
-        self._spinner.start()
-        self._goal_handle = None
         self._abandon = threading.Event()
         self.on_feedback = None
 
     def close(self):
         """Stop spinning and destroy the node."""
-        self._executor.shutdown(timeout_sec=2.0)
-        self._spinner.join(2.0)
-        self.node.destroy_node()
+        self.commander.destroy()
 
     def wait_for_sequencer(self, timeout_s=10.0):
-        """True once the drill_sequence action server is there."""
-        return self._action.wait_for_server(timeout_sec=timeout_s)
+        """True once the sequencer's drill_sequence action and services are there."""
+        return self.commander.wait_until_active(timeout_s)
 
     def confirm_placement(self, timeout_s=5.0):
         """Call confirm_placement; returns (success, message)."""
-        return self._trigger(self._confirm, timeout_s)
+        return self.commander.confirm_placement(timeout_s)
 
     def release(self, timeout_s=5.0):
         """Call release (vacuum off after a job); returns (success, message)."""
-        return self._trigger(self._release, timeout_s)
+        return self.commander.release(timeout_s)
 
     def cancel(self):
-        """Ask the sequencer to cancel the running goal (it makes the machine safe)."""
-        handle = self._goal_handle
-        if handle is not None:
-            handle.cancel_goal_async()
-            if self._run is not None:
-                self._run.cancelled = True
+        """Ask the sequencer to cancel the running goal (it makes the machine safe); does not wait."""
+        if self.commander.cancel_task(timeout_s=0) and self._run is not None:
+            self._run.cancelled = True
 
     def abandon(self):
         """Stop waiting for the running goal's result (e.g. the sequencer is known dead); ``drill`` returns lost."""
@@ -212,64 +193,45 @@ class DrillClient:
         -------
         JobRun
         """
-        from acme_msgs_py.action import DrillSequence
-        from acme_msgs_py.conversions import matrix_to_pose
-        from acme_msgs_py.msg import Hole
+        from .commander import TaskResult
 
         request = request or JobRequest(**request_values)
-        goal = DrillSequence.Goal(job_id=job_id, skip_unreachable=request.skip_unreachable,
-                                  placement_confirmed=placement_confirmed,
-                                  clamp_force_threshold=float(request.clamp_force_threshold_n),
-                                  drill_time=float(request.drill_time_s), retract=request.retract,
-                                  allow_large=request.allow_large, resume=resume, program=program,
-                                  program_hash=program_hash, panel_id=panel_id, operator_name=operator)
-        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform()), source=h.source) for h in holes]
         run = JobRun(job_id)
         self._abandon.clear()
         with self._lock:
             self._run = run
-        done = threading.Event()
-        sent = self._action.send_goal_async(goal, feedback_callback=self._on_feedback)
-        sent.add_done_callback(lambda _: done.set())
-        if not done.wait(10.0) or not sent.result().accepted:
-            run.rejected = True
-            return run
-        self._goal_handle = sent.result()
-        finished = threading.Event()
-        result_future = self._goal_handle.get_result_async()
-        result_future.add_done_callback(lambda _: finished.set())
-        deadline = None if timeout_s is None else time.monotonic() + timeout_s
-        last_seen = time.monotonic()
-        while not finished.wait(0.1):
-            if deadline is not None and time.monotonic() > deadline and not run.cancelled:
-                self.cancel()
-            if self._action.server_is_ready():
-                last_seen = time.monotonic()
-            if self._abandon.is_set() or time.monotonic() - last_seen > lost_after_s:
-                run.lost = True
-                self._goal_handle = None
-                with self._lock:
-                    self._run = None
+        commander = self.commander
+        commander.lost_after_s = lost_after_s
+        accepted = commander.drill_holes(
+            holes, job_id, placement_confirmed=placement_confirmed, skip_unreachable=request.skip_unreachable,
+            clamp_force_threshold_n=request.clamp_force_threshold_n, drill_time_s=request.drill_time_s,
+            feedback_callback=self._on_feedback, resume=resume, retract=request.retract,
+            allow_large=request.allow_large, program=program, program_hash=program_hash, panel_id=panel_id,
+            operator_name=operator)
+        try:
+            if not accepted:
+                run.rejected = True
                 return run
-        response = result_future.result()
-        run.result = response.result
-        run.status = {4: 'succeeded', 5: 'canceled', 6: 'aborted'}.get(response.status, str(response.status))
-        run.cancelled = run.cancelled or response.status == 5
-        self._goal_handle = None
-        with self._lock:
-            self._run = None
-        return run
-
-    def _trigger(self, client, timeout_s):
-        from std_srvs.srv import Trigger
-        if not client.wait_for_service(timeout_sec=timeout_s):
-            return False, f'service {client.srv_name} not available'
-        done = threading.Event()
-        future = client.call_async(Trigger.Request())
-        future.add_done_callback(lambda _: done.set())
-        if not done.wait(timeout_s):
-            return False, f'no answer from {client.srv_name}'
-        return future.result().success, future.result().message
+            deadline = None if timeout_s is None else time.monotonic() + timeout_s
+            while not commander.is_task_complete():
+                if deadline is not None and time.monotonic() > deadline and not run.cancelled:
+                    self.cancel()
+                if self._abandon.is_set():
+                    commander.abandon_task()
+                    run.lost = True
+                    return run
+                time.sleep(0.1)
+            if commander.get_result() is TaskResult.LOST:
+                run.lost = True
+                return run
+            run.result = commander.get_job_result()
+            status = commander.status
+            run.status = {4: 'succeeded', 5: 'canceled', 6: 'aborted'}.get(status, str(status))
+            run.cancelled = run.cancelled or status == 5
+            return run
+        finally:
+            with self._lock:
+                self._run = None
 
     def _now_s(self):
         return self.node.get_clock().now().nanoseconds * 1e-9
@@ -279,8 +241,7 @@ class DrillClient:
             if self._run is not None and not msg.stale:
                 self._run.trace.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.force))
 
-    def _on_feedback(self, message):
-        feedback = message.feedback
+    def _on_feedback(self, feedback):
         with self._lock:
             run = self._run
             if run is not None:

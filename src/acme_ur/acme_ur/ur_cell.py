@@ -64,7 +64,7 @@ class UrClient:
         return all(c.wait_for_service(timeout_sec=max(deadline - time.monotonic(), 0.1))
                    for c in (self._play, self._stop, self._load, self._set_io))
 
-    def _call(self, client, request, timeout_s=5.0):
+    def _call(self, client, request, timeout_s=20.0):
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _: done.set())
@@ -72,7 +72,7 @@ class UrClient:
             raise RuntimeError(f'no answer from {client.srv_name}')
         return future.result()
 
-    def run_program(self, name, timeout_s=60.0):
+    def run_program(self, name, timeout_s=120.0):
         """load_program + play, then wait until the program has ended; RuntimeError with the UR's answer."""
         answer = self._call(self._load, self._types['Load'].Request(filename=name))
         if not answer.success:
@@ -128,11 +128,11 @@ def run_cell(acme, ur, panels, job_prefix, inject_fault=None, log=print):
         callback = (lambda f, i=index: inject_fault(i, f)) if inject_fault else None
         if not acme.drill_holes(holes, f'{job_prefix}-panel{index + 1}', feedback_callback=callback):
             raise RuntimeError('the sequencer refused the job')
-        if _wait_handshake(acme, {CellHandshake.READY_FOR_PLACEMENT}, 30.0) is None:
+        if _wait_handshake(acme, {CellHandshake.READY_FOR_PLACEMENT}, 60.0) is None:
             raise RuntimeError('ACME never asked for placement')
         ok, message = acme.confirm_placement()
         log(f'[cell] ACME placed: confirm_placement: {message}')
-        attached = _wait_handshake(acme, {CellHandshake.ATTACHED, CellHandshake.DRILLING}, 30.0)
+        attached = _wait_handshake(acme, {CellHandshake.ATTACHED, CellHandshake.DRILLING}, 60.0)
         if attached is not None and attached.state in (CellHandshake.ATTACHED, CellHandshake.DRILLING):
             ur.set_gripper(closed=False)
             ur.run_program('compliant.urp')
