@@ -15,7 +15,7 @@ UPSTREAM_SOURCES := $(shell find src/upstream_interfaces -type f)
 
 env: $(VENV)/.installed $(VENV)/.interfaces $(VENV)/.upstream_interfaces
 
-$(VENV)/.installed: requirements.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py)
+$(VENV)/.installed: requirements.txt $(wildcard $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/pyproject.toml))
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \

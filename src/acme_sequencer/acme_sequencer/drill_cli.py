@@ -19,13 +19,10 @@ drilled|redrill|skip`` (journalled with time and who), never by editing the prog
   journalled) and a second Ctrl-C leaves at once. At the end: a per-hole table, a run report
   (``<report-dir>/<job>-<time>-holes.csv``, ``-trace.csv``, ``-trace.png``; default ``runs/``).
 
-Exit status: 0 every hole drilled (or skipped by request), 1 a hole failed or is unconfirmed or the
-job stopped, 2 bad input (poses file, unreachable pose, settings), 3 no sequencer / goal rejected,
-130 cancelled.
+Exit status: see ``DRILL_EXIT_CODES`` (listed by ``--help``).
 """
 import argparse
 import getpass
-import hashlib
 import math
 import os
 import signal
@@ -35,6 +32,8 @@ import time
 import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .journal import RESOLUTIONS, HoleJournal, JournalError, job_id_from_text
 from .poses import PosesFileError, format_number, load_poses, program_hash
@@ -48,6 +47,14 @@ __all__ = ['main', 'DrillClient', 'JobRun', 'dry_run', 'job_id_for', 'last_unfin
 
 THESIS_CYCLE_S = 12.0
 EXIT_OK, EXIT_HOLES, EXIT_INPUT, EXIT_NO_SEQUENCER, EXIT_CANCELLED = 0, 1, 2, 3, 130
+DRILL_EXIT_CODES = {
+    EXIT_OK: 'every hole drilled (or skipped by request)',
+    EXIT_HOLES: 'a hole failed or is unconfirmed, or the job stopped',
+    EXIT_INPUT: 'bad input: poses file, unreachable pose, settings (the message names file, line and field)',
+    EXIT_NO_SEQUENCER: 'no sequencer, goal rejected, or the sequencer vanished',
+    EXIT_CANCELLED: 'cancelled (Ctrl-C)',
+    EXIT_BROKEN_PIPE: 'the reader of the output closed the pipe',
+}
 
 
 def program_name(path):
@@ -296,8 +303,7 @@ def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None
 
 
 def _parse_args(argv):
-    parser = argparse.ArgumentParser(prog='acme-drill', description=__doc__.split('\n\n')[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = program_parser('acme-drill', 'acme_sequencer', __doc__.split('\n\n')[0], DRILL_EXIT_CODES)
     parser.add_argument('--poses', required=True, type=Path,
                         help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV)')
     parser.add_argument('--panel', help='the panel drilled (e.g. its serial number): job id <program>--<panel>')
@@ -338,6 +344,7 @@ def _settings(path):
         return SequencerSettings()
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-drill`` (and of ``acme-drill resolve``)."""
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -468,13 +475,19 @@ def run_with_progress(client, holes, job_id, prompt_operator=True, progress=True
     """
     from tqdm import tqdm
 
-    bar = tqdm(total=len(holes), unit='hole', disable=not progress, dynamic_ncols=True)
+    # A bar only on a terminal: in a log or a pipe its carriage-return frames would be noise.
+    show_bar = progress and sys.stdout.isatty()
+    bar = tqdm(total=len(holes), unit='hole', disable=not show_bar, dynamic_ncols=True)
     state = {'finished': set(), 'prompted': False}
 
     def on_feedback(feedback):
         if feedback.last_result.id and feedback.last_result.id not in state['finished']:
             state['finished'].add(feedback.last_result.id)
             bar.update(1)
+            if progress and not show_bar:
+                print(f'hole {len(state["finished"])}/{len(holes)} {feedback.last_result.id}: '
+                      f'{Outcome(feedback.last_result.outcome).name}, ~{feedback.remaining_estimate:.0f} s left',
+                      flush=True)
         bar.set_postfix_str(f'hole {feedback.hole_id or "-"} | {feedback.phase} | {feedback.clamp_force:6.0f} N | '
                             f'~{feedback.remaining_estimate:.0f} s left', refresh=True)
         if feedback.phase == 'awaiting_placement' and prompt_operator and not state['prompted']:
