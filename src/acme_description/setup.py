@@ -23,6 +23,8 @@ setup(
         'console_scripts': [
             'description = acme_description.description_cli:main',
             'acme-description = acme_description.description_cli:main',
+            'state_publisher = acme_description.state_publisher:main',
+            'acme-state-publisher = acme_description.state_publisher:main',
         ],
     },
 )

@@ -13,7 +13,7 @@ on PyPI; on a ROS install it works as well: give it ``acme-description``'s outpu
 Parameters (``config/description.yaml``): ``mount_xyz_m``, ``mount_rpy_rad``, ``frame_prefix``,
 ``publish_rate_hz`` (0: one /tf message per joint state). The chain follows ``config/kinematics.yaml``.
 
-Exit status: 0 stopped, 2 a refused parameter.
+exit status: 0 stopped, 2 a refused parameter.
 """
 import sys
 

@@ -17,7 +17,7 @@ runs the loaded one, which ends by itself (``robot_program_running`` goes false)
 Like the real dashboard server, ``play`` without power or with no program loaded fails with an answer
 saying why; ``load_program`` of an unknown file fails.
 
-Exit status: 0 stopped, 2 a refused parameter.
+exit status: 0 stopped, 2 a refused parameter.
 """
 from dataclasses import dataclass, field
 import sys
