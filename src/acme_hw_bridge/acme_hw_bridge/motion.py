@@ -69,6 +69,8 @@ class MotionExecutor:
         """
         c = self._control
         with c.lock:
+            if c.drilling:
+                return False, 'move_to refused: a drill goal is running: no motion while drilling'
             state = c.state
             try:
                 check_travel_height(state.joints.position, target, min_travel_d1_m, self._settings().goal_tolerance_m)
@@ -76,6 +78,15 @@ class MotionExecutor:
                 return False, f'move_to refused: {exc}'
             token = c.take_motion('preempted by a newer motion command')
             state = c.state
+            c.motions_running += 1
+        try:
+            return self._run_phases(token, state, target, speed_scale, stop_force_n, requester)
+        finally:
+            with c.lock:
+                c.motions_running -= 1
+
+    def _run_phases(self, token, state, target, speed_scale, stop_force_n, requester):
+        c = self._control
         phases = move_phases(state.joints.position, target)
         force = 0.0
         for index, phase_target in enumerate(phases):
