@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from acme_sequencer.cell import GRAPH_NODES
+
 
 def _children_of_graph(namespace):
     """PIDs of the processes whose command line names the graph's namespace (the nodes acme-cell started)."""
@@ -67,13 +69,15 @@ def test_a_signal_stops_every_child(tmp_path, signum, status):
     process, namespace = _start_cell(tmp_path, holes=20)
     try:
         lines = _read_until(process, 'hole 1/20')
-        assert len(_children_of_graph(namespace)) == 3
+        assert len(_children_of_graph(namespace)) == len(GRAPH_NODES)
         # Without a terminal the progress is one plain line per hole, no carriage-return frames.
         assert not any('\r' in line for line in lines)
         process.send_signal(signum)
         out, err = process.communicate(timeout=60)
     finally:
-        process.kill()
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)   # a test that failed early still leaves no graph behind
+            process.wait(60)
     assert process.returncode == status, err
     _assert_no_child_left(namespace)
 
@@ -85,7 +89,9 @@ def test_a_dying_child_stops_the_graph_and_is_named(tmp_path):
         os.kill(_node_pid(namespace, 'acme_hw_bridge.bridge_node'), signal.SIGKILL)
         out, err = process.communicate(timeout=60)
     finally:
-        process.kill()
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)
+            process.wait(60)
     assert process.returncode == 4
     assert 'the bridge exited with status -9' in err
     assert str(tmp_path / 'bridge.log') in err
@@ -95,6 +101,6 @@ def test_a_dying_child_stops_the_graph_and_is_named(tmp_path):
 def test_help_lists_what_it_starts_and_the_exit_codes():
     shown = subprocess.run([sys.executable, '-m', 'acme_sequencer.cell', '--help'], capture_output=True, text=True,
                            check=True).stdout
-    for module in ('acme_hw_bridge.bridge_node', 'acme_kinematics.kinematics_node', 'acme_sequencer.sequencer_node'):
+    for _, module, _ in GRAPH_NODES:
         assert module in shown
     assert 'exit status:' in shown and '143' in shown
