@@ -45,9 +45,9 @@ def test_a_job_is_recorded_and_reads_back_as_published(graph, client, ros, tmp_p
     frames = StatePublisher(cli_args=args, use_global_arguments=False, context=ros,
                             parameter_overrides=[Parameter('frame_prefix', value=f'{ns.strip("/")}_')])
     published = []
-    client.node.create_subscription(ClampForce, 'clamp_force',
-                                    lambda m: published.append((m.header.stamp.sec, m.header.stamp.nanosec, m.force)),
-                                    200)
+    probe = client.node.create_subscription(
+        ClampForce, 'clamp_force', lambda m: published.append((m.header.stamp.sec, m.header.stamp.nanosec, m.force)),
+        200)
     executor = MultiThreadedExecutor(num_threads=3, context=ros)
     executor.add_node(recorder)
     executor.add_node(frames)
@@ -65,6 +65,7 @@ def test_a_job_is_recorded_and_reads_back_as_published(graph, client, ros, tmp_p
             assert time.monotonic() < deadline, 'the job recording did not close'
             time.sleep(0.05)
     finally:
+        client.node.destroy_subscription(probe)       # the client node outlives this test
         acme.destroy()
         executor.shutdown(timeout_sec=2.0)
         spinner.join(2.0)
@@ -83,10 +84,10 @@ def test_a_job_is_recorded_and_reads_back_as_published(graph, client, ros, tmp_p
     # Recorded and published clamp-force samples agree where both saw them, and that is nearly all of them
     # (the probe and the recorder are two subscribers of one publisher; either may drop on a loaded host).
     recorded = {(m.header.stamp.sec, m.header.stamp.nanosec): m.force for _, m in messages[f'{ns}/clamp_force']}
-    published = {p[:2]: p[2] for p in published}
-    common = recorded.keys() & published.keys()
-    assert all(recorded[k] == published[k] for k in common)
-    window = [k for k in published if min(recorded) <= k <= max(recorded)]
+    probed = {p[:2]: p[2] for p in published}
+    common = recorded.keys() & probed.keys()
+    assert all(recorded[k] == probed[k] for k in common)
+    window = [k for k in probed if min(recorded) <= k <= max(recorded)]
     assert len(recorded) > 20 and len(common) >= 0.8 * min(len(recorded), len(window))
     # The journal records of this run, in order, as the journal file has them.
     journal_lines = HoleJournal(graph.journal_dir, job).path.read_text().splitlines()
