@@ -9,6 +9,7 @@
     joint_state_rate_hz: 100.0    # joint_states and tcp_pose, in backend time (sim time under sim)
     status_rate_hz: 20.0          # vacuum, tool_state, move_to feedback
     diagnostics_period_s: 1.0     # /diagnostics
+    machine_state_period_s: 1.0   # machine_state (latched) at least this often, and on every change
     max_loop_rate_hz: 250.0       # wall-clock cap of the control loop (bounds the CPU at sim speed-up)
     clock_rate_hz: 100.0          # /clock messages per wall second (sim backend)
     goal_tolerance_m: 2.0e-4      # move_to: a joint is there within this (d1, LA, LB)

@@ -12,6 +12,7 @@
       cycle_period_s: 0.01            # one read-write cycle of both devices per 10 ms (100 Hz)
       z_stroke_m: 0.076               # d1 at full retraction (home); Z targets outside [0, stroke] are refused
       z_max_speed_m_s: 0.010          # Z actuators, thesis 6-10 mm/s
+      z_max_acceleration_m_s2: 1.0    # Z start/stop a plan may assume (relay-driven: about at once)
       lock_dir: /run/lock             # UUCP lock files LCK..<tty> with the owner's PID
       open_timeout_s: 3.0             # configure fails when a device has not answered by then
       reconnect:

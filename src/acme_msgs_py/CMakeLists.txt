@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ClampForce.msg"
   "msg/Hole.msg"
   "msg/HoleResult.msg"
+  "msg/MachineState.msg"
   "msg/Reachability.msg"
   "msg/ToolState.msg"
   "msg/VacuumState.msg"

@@ -50,6 +50,9 @@ class _ReadOnlyBackend(Backend):
     def drain_force_samples(self):
         return []
 
+    def motion_limits(self):
+        raise BackendNotOpenError('none')
+
     def command_joints(self, goal):
         pass
 

@@ -18,6 +18,7 @@ from rclpy.action import ActionClient
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 import acme_kinematics as ak
 from acme_description import URDF_JOINT_NAMES, axis_coordinates
@@ -27,7 +28,7 @@ from acme_hw_bridge.sim import SimConfig
 from acme_msgs_py.action import Drill, MoveTo
 from acme_msgs_py.conversions import matrix_to_pose
 from acme_msgs_py.joints import JOINT_NAMES
-from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
+from acme_msgs_py.msg import ClampForce, MachineState, ToolState, VacuumState
 from acme_msgs_py.srv import InjectFault
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
@@ -38,11 +39,15 @@ from unique_identifier_msgs.msg import UUID
 
 NAMESPACE_PREFIX = '/bridge_test'
 TOPIC_TYPES = {'joint_states': JointState, 'motor_states': JointState, 'clamp_force': ClampForce, 'vacuum': VacuumState,
-               'tool_state': ToolState, 'tcp_pose': PoseStamped, '/diagnostics': DiagnosticArray, '/clock': Clock}
+               'tool_state': ToolState, 'tcp_pose': PoseStamped, '/diagnostics': DiagnosticArray, '/clock': Clock,
+               'machine_state': MachineState}
+#: machine_state is latched: a subscriber that comes late still gets the current state.
+LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 PANEL_D1_M = 0.070          # nose meets the panel 6 mm below the retracted position
 PRESS_D1_M = 0.060          # guarded press target, below the panel
 D1_MAX_M = 0.076
 TIMEOUT_S = 15.0
+FAST_HOMING = (0.1, 1.0)    # m/s X-Y, rad/s tilts: the referencing run at configure takes seconds, not 30
 
 
 class Graph:
@@ -84,7 +89,7 @@ class Graph:
         for topic in topics:
             if topic not in self._subscriptions:
                 self._subscriptions[topic] = self.client.create_subscription(
-                    TOPIC_TYPES[topic], topic, self._keep(topic), 100)
+                    TOPIC_TYPES[topic], topic, self._keep(topic), LATCHED if topic == 'machine_state' else 100)
 
     def _keep(self, topic):
         def callback(msg):
@@ -504,7 +509,7 @@ def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path
     import dataclasses
     from acme_hw_bridge.serial.emulators.testing import emulated_machine
 
-    with emulated_machine(tmp_path) as devices:
+    with emulated_machine(tmp_path, dynamixel_homing_speed=FAST_HOMING) as devices:
         devices.io_board.set_physics(contact_height_m=PANEL_D1_M)
         params = {}
         for field in dataclasses.fields(devices.config):
@@ -515,8 +520,12 @@ def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path
         g = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,
                    **params})
         try:
+            # Configure referenced the servos against their hard stops (their position is not known
+            # at open) and went home.
+            state = g.wait_for_message('machine_state', lambda m: True, 'machine state')
+            assert state.referenced and state.mode_name == 'ready', state
             js = g.wait_for_message('joint_states', lambda m: True, 'joint states from the serial backend')
-            np.testing.assert_allclose(js.position, ak.HOME_Q, atol=1e-3)
+            np.testing.assert_allclose(js.position, axis_coordinates(ak.HOME_Q), atol=1e-3)
             assert 'vacuum not attached' in g.set_bool('drill', True).message
             g.attach()
             result = g.press(700.0)

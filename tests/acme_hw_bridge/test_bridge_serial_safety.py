@@ -6,14 +6,16 @@ import time
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
+from acme_hw_bridge.serial.dynamixel import HardwareError
 from acme_hw_bridge.serial.emulators.testing import emulated_machine
+from acme_msgs_py.msg import MachineState
 
-from .test_bridge_node import D1_MAX_M, PANEL_D1_M, Graph
+from .test_bridge_node import D1_MAX_M, FAST_HOMING, PANEL_D1_M, Graph
 
 
 @pytest.fixture
 def serial_graph(tmp_path):
-    with emulated_machine(tmp_path) as devices:
+    with emulated_machine(tmp_path, dynamixel_homing_speed=FAST_HOMING) as devices:
         devices.io_board.set_physics(contact_height_m=PANEL_D1_M)
         params = {}
         for field in dataclasses.fields(devices.config):
@@ -59,6 +61,8 @@ def test_a_safety_input_stops_drill_and_z_and_latches_until_released_and_homed(s
     graph.wait_for(lambda: not devices.io_board.drill_valve, 'drill valve closed by the board')
     tool = graph.wait_for_message('tool_state', lambda m: fault in m.fault, f'{fault} latched')
     assert not tool.drill_on
+    stopped = graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_ESTOP, 'mode e-stop')
+    assert stopped.mode_name == 'e-stop' and f'{fault}: io_board' in list(stopped.faults)
     z_stopped = devices.io_board.z_positions_m[0]
     assert z_stopped < PANEL_D1_M                      # Z held where it stopped, not driven
     home = graph.trigger('home')
@@ -68,6 +72,8 @@ def test_a_safety_input_stops_drill_and_z_and_latches_until_released_and_homed(s
     home = graph.trigger('home')
     assert home.success, home.message
     assert devices.io_board.faults == 0 and min(devices.io_board.z_positions_m) >= D1_MAX_M - 1e-4
+    graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_READY and not m.faults,
+                           'ready once released and homed')
 
 
 def test_each_device_has_its_own_diagnostic_in_error_while_disconnected(serial_graph):
@@ -82,3 +88,21 @@ def test_each_device_has_its_own_diagnostic_in_error_while_disconnected(serial_g
     graph.wait_for_message('/diagnostics', lambda m: any(s.name == 'bridge: backend dynamixel' and s.level == DiagnosticStatus.ERROR
                                                          and 'disconnected' in s.message for s in m.status),
                            'the servo bus diagnosed ERROR', since=since)
+
+
+def test_a_servo_reboot_unreferences_the_axes_until_home_references_them_again(serial_graph):
+    graph, devices = serial_graph
+    graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_READY, 'referenced at configure')
+    since = time.monotonic()
+    devices.dynamixel.inject_hardware_error(2, HardwareError.OVERLOAD)
+    fault = graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_FAULT, 'servo fault',
+                                   since=since)
+    assert 'servo_fault: acme_corexy_b' in list(fault.faults)
+    home = graph.trigger('home')       # reboots servo 2 (turn count lost), references, goes home
+    assert home.success, home.message
+    modes = [m.mode_name for m in graph.messages('machine_state', since)]
+    seen = [mode for i, mode in enumerate(modes) if i == 0 or modes[i - 1] != mode]
+    assert seen[-3:] == ['referencing', 'moving', 'ready'] and 'unreferenced' in seen, seen
+    servos = [s for m in graph.messages('/diagnostics', since) for s in m.status if s.name == 'bridge: servos']
+    assert any(s.level == DiagnosticStatus.WARN and 'referencing against the hard stops' in s.message
+               for s in servos)

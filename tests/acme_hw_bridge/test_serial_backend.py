@@ -390,12 +390,12 @@ def test_a_servo_reboot_loses_the_turn_count_and_homing_against_the_stops_finds_
     home = (0.076, 0.0275, 0.2395, 0.0, 0.0)      # corexy_b 37.6 rad: six whole turns
     with emulated_machine(tmp_path, home_q=home, dynamixel_homing_speed=(0.06, 0.5)) as machine, \
             SerialBackend(machine.config) as backend, fed_watchdog(backend):
-        assert all(backend.read_state().joints.referenced)
+        # The homing corrections live in the process: at open no servo counts as referenced, only Z.
+        assert backend.read_state().joints.referenced == (True, False, False, False, False)
         machine.dynamixel.inject_hardware_error(2, HardwareError.OVERLOAD)
         assert wait_until(lambda: api.FaultCode.SERVO_FAULT in [f.code for f in backend.read_state().faults])
         backend.clear_faults()            # reboots servo 2: its turn count starts again
-        state = wait_until(lambda: (s := backend.read_state()).joints.referenced == (True, True, False, True, True)
-                           and not s.faults and not s.joints.stale and s, timeout_s=5.0)
+        state = wait_until(lambda: not (s := backend.read_state()).faults and not s.joints.stale and s, timeout_s=5.0)
         assert state, backend.read_state()
         lost_turns = (home[2] - state.joints.position[2]) / (2 * math.pi * machine.config.dynamixel_pulley_radius_m)
         assert lost_turns == pytest.approx(round(lost_turns), abs=0.01) and round(lost_turns) >= 5

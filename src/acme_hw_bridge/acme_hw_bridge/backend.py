@@ -53,7 +53,7 @@ __all__ = [
     'CUP_NAMES', 'CUP_COUNT', 'JOINT_COUNT', 'Z_ACTUATOR_COUNT',
     'Subsystem', 'FaultCode', 'FaultKind',
     'JointSample', 'ZActuatorSample', 'ForceSample', 'VacuumSample', 'ToolSample', 'Fault',
-    'MachineState', 'JointGoal', 'DrillLimits', 'FaultInjection',
+    'MachineState', 'JointGoal', 'DrillLimits', 'MotionLimits', 'FaultInjection',
     'Backend', 'BackendError', 'BackendNotOpenError', 'UnsupportedOperationError',
 ]
 
@@ -382,6 +382,33 @@ class DrillLimits:
 
 
 @dataclass(frozen=True)
+class MotionLimits:
+    """What the drives can do per joint, in the order of ``JOINT_NAMES``.
+
+    Attributes
+    ----------
+    max_velocity : tuple of 5 float
+        m/s (d1, CoreXY belt travels LA, LB) and rad/s (tilts), > 0.
+    max_acceleration : tuple of 5 float
+        m/s^2 and rad/s^2, > 0.
+    """
+
+    max_velocity: tuple[float, ...]
+    max_acceleration: tuple[float, ...]
+
+    def __post_init__(self):
+        for name in ('max_velocity', 'max_acceleration'):
+            values = tuple(float(v) for v in getattr(self, name))
+            object.__setattr__(self, name, values)
+            if len(values) != JOINT_COUNT or not all(math.isfinite(v) and v > 0.0 for v in values):
+                raise ValueError(f'MotionLimits.{name}: expected {JOINT_COUNT} finite values > 0, got {values}')
+
+    def capped(self, max_velocity) -> 'MotionLimits':
+        """These limits with each speed at most ``max_velocity`` (a configured cap)."""
+        return MotionLimits(tuple(min(a, b) for a, b in zip(self.max_velocity, max_velocity)), self.max_acceleration)
+
+
+@dataclass(frozen=True)
 class FaultInjection:
     """A fault to inject into a simulated machine.
 
@@ -474,6 +501,11 @@ class Backend(abc.ABC):
         its own loop is slower than the HX711 (sim speed-up). Bounded: a backend keeps at most
         the last second's worth of samples.
         """
+
+    @abc.abstractmethod
+    def motion_limits(self) -> MotionLimits:
+        """The drives' speed and acceleration limits (after :meth:`open`: a backend may read them from
+        the devices); the bridge enforces the lower of these and its configured speeds."""
 
     @abc.abstractmethod
     def command_joints(self, goal: JointGoal) -> None:

@@ -26,6 +26,10 @@ Topics published (relative names, so they land in the graph's namespace), from *
   sample rate, staleness and latched faults, ``bridge: node`` (lifecycle state, publish rates and
   jitter, latched faults, last fault reaction) and ``bridge: backend <device>`` (the backend's own
   details, ``Backend.diagnostics()``). Levels: ERROR with a fault, STALE when stale, else OK.
+- ``machine_state`` (acme_msgs_py/MachineState, latched: transient_local, depth 1) on every change and
+  every ``machine_state_period_s``: the mode (``machine_state.MachineMode``: e-stop, fault, referencing,
+  unreferenced, drilling, pressing, moving, ready, the first that applies), whether commands are
+  accepted, the references, the effective speed and acceleration limits, every latched fault.
 - ``/clock`` (rosgraph_msgs/Clock), sim backend only: the sim time at ``clock_rate_hz`` of wall time
   (remap it to ``<ns>/clock``; the other nodes of the graph run with ``use_sim_time``). Stamps of
   the serial backend are system time.
@@ -71,7 +75,8 @@ communication loss. Each is latched, logged as an error and answered at once wit
 retracted (vacuum kept on so that ACME stays on the panel); it shows in ``tool_state.fault`` and
 ``/diagnostics`` until ``home`` finds its cause gone.
 
-Lifecycle: *configure* builds the interlocks and opens the backend (``backend: sim|serial``);
+Lifecycle: *configure* builds the interlocks and opens the backend (``backend: sim|serial``), whose
+drives' limits cap ``interlocks.max_velocity`` (the lower is enforced and published);
 *activate* sets the command to the measured state (nothing jumps to a stale target); *deactivate*
 ends any goal, drill off, Z retracted; *cleanup* closes the backend. A failed configure returns to
 *unconfigured*; a backend that dies while active makes the node deactivate itself (cleanup,
@@ -82,7 +87,7 @@ once with the reason naming it.
 
 Parameters (config/bridge.yaml, ``bridge: ros__parameters:``):
 ``backend`` (``sim``), ``autostart`` (false), ``joint_state_rate_hz`` (100), ``status_rate_hz`` (20),
-``diagnostics_period_s`` (1.0), ``max_loop_rate_hz`` (250, wall), ``clock_rate_hz`` (100, wall),
+``diagnostics_period_s`` (1.0), ``machine_state_period_s`` (1.0), ``max_loop_rate_hz`` (250, wall), ``clock_rate_hz`` (100, wall),
 ``goal_tolerance_m`` (2e-4), ``goal_tolerance_rad`` (2e-3), ``move_timeout_margin_s`` (5.0),
 ``limits.*`` (``acme_kinematics.JointLimits`` fields), ``interlocks.*`` (``interlocks.InterlockConfig``
 fields, e.g. ``interlocks.drill_max_on_s`` (30 s of backend time, > 0)), ``sim.*``
@@ -92,11 +97,12 @@ fields, e.g. ``interlocks.drill_max_on_s`` (30 s of backend time, > 0)), ``sim.*
 Modules: this node only wires them. ``control`` (the control loop, the lock and the safe
 reaction), ``motion`` (the phased motion executor), ``drilling`` (the drill executor),
 ``commands`` (the actions and services),
-``publishing`` (the state topics), ``diagnostics``, ``settings`` (parameters), ``interlocks``,
+``publishing`` (the state topics), ``machine_state`` (the mode), ``diagnostics``, ``settings`` (parameters), ``interlocks``,
 ``backend`` (the contract), ``sim/`` and ``serial/`` (the two backends).
 """
 from __future__ import annotations
 
+import dataclasses
 import sys
 import threading
 
@@ -112,6 +118,7 @@ from .drilling import DrillExecutor
 from .interlocks import InterlockConfig, Interlocks
 from .motion import MotionExecutor
 from .publishing import StatePublishers
+from .referencing import move_home, retract_z, run_referencing
 from .settings import (BridgeSettings, check_parameter_change, declare_parameters, make_backend, prefixed,
                        read_settings)
 
@@ -142,15 +149,23 @@ class BridgeNode(LifecycleNode):
             config = InterlockConfig.from_params(prefixed(self, 'interlocks'), limits)
             backend.open()
             lc_rate = backend.read_state().load_cell.sample_rate_hz
+            # The lower of the configured speeds and what the drives can do: every plan and every
+            # synchronised move uses these (published on machine_state).
+            motion_limits = backend.motion_limits().capped(config.max_velocity)
         except (ValueError, BackendError, ImportError) as exc:
             self.get_logger().error(f'configure failed: {exc}')
             return TransitionCallbackReturn.FAILURE
-        self._control.attach(backend, Interlocks(config, lc_rate))
+        if motion_limits.max_velocity != config.max_velocity:
+            self.get_logger().info(f'interlocks.max_velocity {list(config.max_velocity)} above what the '
+                                   f'{self._settings.backend} drives can do: enforcing {list(motion_limits.max_velocity)}')
+            config = dataclasses.replace(config, max_velocity=motion_limits.max_velocity)
+        self._control.attach(backend, Interlocks(config, lc_rate), motion_limits)
         self._state_publishers = StatePublishers(self, self._control, self._settings)
         self._control.start(self._state_publishers.loop_period_s, self._state_publishers.publish)
         self.get_logger().info(f'configured: {self._settings.backend} backend open'
                                + (f', sim time x{backend.config.real_time_factor:g}'
                                   if backend.simulated_clock else ''))
+        self._reference_at_configure()
         return TransitionCallbackReturn.SUCCESS
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
@@ -230,6 +245,24 @@ class BridgeNode(LifecycleNode):
         super().destroy_node()
 
     # ================================================================ internals
+    def _reference_at_configure(self) -> None:
+        """Reference the axes that do not know their position (Z up first), then go home, waited for.
+        A failure leaves them unreferenced: configured all the same, their motion refused until
+        ``home`` references them."""
+        c = self._control
+        state = c.wait_for_tick(1.0)
+        if state is None or all(state.joints.referenced):
+            return
+        self.get_logger().info('configure: referencing the servo axes against their hard stops (Z up first)')
+        success, message = run_referencing(c, lambda: retract_z(c), lambda: c.backend is not None)
+        if success:
+            success, message = move_home(c)     # off the hard stops (the tilts' lie beyond their limits)
+        if success:
+            self.get_logger().info(f'configure: axes referenced, {message}')
+        else:
+            self.get_logger().error(f'configure: {message}; motion of the unreferenced axes is refused '
+                                    'until home references them')
+
     def _make_inactive(self, reason: str) -> None:
         with self._control.lock:
             self._control.active = False

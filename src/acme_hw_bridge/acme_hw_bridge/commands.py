@@ -26,11 +26,10 @@ from .control import ControlLoop
 from .drilling import DrillExecutor
 from .interlocks import CommandRefusedError
 from .motion import MotionExecutor
+from .referencing import run_referencing
 from .stamps import to_stamp
 
 __all__ = ['CommandInterfaces']
-
-_REFERENCING_TIMEOUT_S = 90.0     # s of backend time: X, Y and both tilts to their stops at homing speed
 
 
 class CommandInterfaces:
@@ -135,31 +134,12 @@ class CommandInterfaces:
         return response
 
     def _reference(self) -> tuple[bool, str]:
-        """Z retracted, then the backend's referencing run (hard stops); (success, message)."""
+        """Z retracted (a motion goal), then the backend's referencing run (hard stops); (success, message)."""
         c = self._control
         with c.lock:
             retract = list(c.state.joints.position)
         retract[0] = c.interlocks.config.limits.d1_max_m
-        success, message = self._motion.run(tuple(retract), 1.0, 0.0, None)
-        if not success:
-            return False, f'referencing not started: {message}'
-        with c.lock:
-            try:
-                c.backend.reference_axes()
-            except BackendError as exc:
-                return False, f'referencing refused: {exc}'
-            start_s = c.now_s
-        while True:
-            state = c.wait_for_tick(0.5)
-            with c.lock:
-                if state is None or not c.active:
-                    return False, 'referencing ended: bridge deactivated or backend closed'
-                if not c.backend.referencing:
-                    if all(state.joints.referenced):
-                        return True, 'axes referenced'
-                    return False, 'referencing ended with axes still unreferenced'
-                if c.now_s - start_s > _REFERENCING_TIMEOUT_S:
-                    return False, f'referencing not done within {_REFERENCING_TIMEOUT_S:g} s'
+        return run_referencing(c, lambda: self._motion.run(tuple(retract), 1.0, 0.0, None), lambda: c.active)
 
     def _on_inject_fault(self, request, response):
         """Inject a fault into the simulated machine."""

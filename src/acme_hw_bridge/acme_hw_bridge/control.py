@@ -16,7 +16,7 @@ import threading
 import time
 from collections.abc import Callable
 
-from .backend import Backend, BackendError, Fault, ForceSample, MachineState
+from .backend import Backend, BackendError, Fault, ForceSample, MachineState, MotionLimits
 from .interlocks import CommandRefusedError, Interlocks
 
 __all__ = ['ControlLoop', 'BRAKED_VELOCITY', 'BRAKE_TIMEOUT_S']
@@ -58,16 +58,18 @@ class ControlLoop:
         self.backend_dead = False
         self.last_reaction = 'none'
         self.motion_token = 0
+        self.press_token: int | None = None   # motion_token of the motion whose guarded press runs
+        self.motion_limits: MotionLimits | None = None   # effective limits (set at configure)
         self.abort_reason = ''
         self._brake_since_s: float | None = None
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
 
     # ---------------------------------------------------------------- backend
-    def attach(self, backend: Backend, interlocks: Interlocks) -> None:
-        """Take an open backend and its interlocks (at configure)."""
+    def attach(self, backend: Backend, interlocks: Interlocks, motion_limits: MotionLimits) -> None:
+        """Take an open backend, its interlocks and the effective motion limits (at configure)."""
         with self.lock:
-            self.backend, self.interlocks = backend, interlocks
+            self.backend, self.interlocks, self.motion_limits = backend, interlocks, motion_limits
             self.last_reaction = 'none'
             self.backend_dead = False
 
@@ -78,6 +80,11 @@ class ControlLoop:
             self.state = None
         self.stop()
         return backend
+
+    @property
+    def pressing(self) -> bool:
+        """Whether the running motion is in its guarded Z press."""
+        return self.press_token == self.motion_token
 
     def require_active(self) -> MachineState:
         """The latest state when commands are accepted; else CommandRefusedError."""

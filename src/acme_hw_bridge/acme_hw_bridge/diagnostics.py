@@ -44,9 +44,13 @@ def diagnostic_array(control: ControlLoop, backend_name: str, state: MachineStat
                   KeyValue(key='faults', value=', '.join(str(f) for f in health.faults))]
         if subsystem is Subsystem.SERVOS:
             lost = [name for name, known in zip(JOINT_NAMES, state.joints.referenced) if not known]
-            values.append(KeyValue(key='referenced', value='false' if lost else 'true'))
+            referencing = control.backend.referencing
+            values += [KeyValue(key='referenced', value='false' if lost else 'true'),
+                       KeyValue(key='referencing', value=str(referencing).lower())]
             if lost and level == DiagnosticStatus.OK:
-                level, message = DiagnosticStatus.WARN, f'not referenced (home them): {", ".join(lost)}'
+                level = DiagnosticStatus.WARN
+                message = (f'referencing against the hard stops: {", ".join(lost)}' if referencing
+                           else f'not referenced (home them): {", ".join(lost)}')
         statuses.append(DiagnosticStatus(level=level, name=f'bridge: {subsystem.value}', message=message,
                                          hardware_id='acme', values=values))
     faults = interlocks.active_faults

@@ -84,6 +84,8 @@ class MotionExecutor:
         finally:
             with c.lock:
                 c.motions_running -= 1
+                if c.press_token == token:
+                    c.press_token = None
 
     def _run_phases(self, token, state, target, speed_scale, stop_force_n, requester):
         c = self._control
@@ -99,6 +101,8 @@ class MotionExecutor:
                     state = c.state
                     backend_goal = c.interlocks.check_move(state, phase_target, speed_scale, guard)
                     c.backend.command_joints(backend_goal)
+                    if guard > 0.0:
+                        c.press_token = token
                 except (CommandRefusedError, BackendError, ValueError) as exc:
                     if index == 0:
                         return False, f'move_to refused: {exc}'

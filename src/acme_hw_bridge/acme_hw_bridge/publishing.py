@@ -4,7 +4,8 @@ Created at *configure* and destroyed at *cleanup* (:class:`StatePublishers`): ``
 (URDF joint names, axis coordinates), ``motor_states`` (the motors as measured) and ``tcp_pose`` at ``joint_state_rate_hz`` of backend time (missed slots caught up, never a
 sample twice), one ``clamp_force`` per load-cell sample (plus ``stale`` ones at the status rate
 while none arrives), ``vacuum`` and ``tool_state`` at ``status_rate_hz``, ``/diagnostics`` every
-``diagnostics_period_s`` and, sim backend only, ``/clock`` at ``clock_rate_hz`` of wall time.
+``diagnostics_period_s``, ``machine_state`` (latched) on every change and every
+``machine_state_period_s`` and, sim backend only, ``/clock`` at ``clock_rate_hz`` of wall time.
 """
 from __future__ import annotations
 
@@ -15,17 +16,21 @@ from collections import deque
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 import acme_kinematics as ak
 from acme_description.joint_states import axis_joint_state
 from acme_msgs_py.conversions import joint_vector_to_state, matrix_to_pose
+from acme_msgs_py.joints import JOINT_NAMES
 from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
+from acme_msgs_py.msg import MachineState as MachineStateMsg
 
 from .backend import MachineState, Subsystem
 from .control import ControlLoop
 from .diagnostics import diagnostic_array
+from .machine_state import MachineSummary, machine_summary
 from .settings import BridgeSettings
 from .stamps import to_header, to_stamp
 
@@ -53,8 +58,11 @@ class StatePublishers:
         self._vacuum_pub = node.create_publisher(VacuumState, 'vacuum', 10)
         self._tool_pub = node.create_publisher(ToolState, 'tool_state', 10)
         self._diag_pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                             reliability=ReliabilityPolicy.RELIABLE)
+        self._machine_pub = node.create_publisher(MachineStateMsg, 'machine_state', latched)
         self._publishers = [self._js_pub, self._motor_pub, self._tcp_pub, self._force_pub, self._vacuum_pub,
-                            self._tool_pub, self._diag_pub]
+                            self._tool_pub, self._diag_pub, self._machine_pub]
         self._clock_pub = None
         self.time_factor = 1.0
         if backend.simulated_clock:
@@ -68,6 +76,8 @@ class StatePublishers:
         self._tcp_cache = ((), None)
         self._last_js_stamp_s = -math.inf
         self._next_diag_s = start + settings.diagnostics_period_s
+        self._machine_summary: MachineSummary | None = None
+        self._next_machine_s = start
 
     @property
     def loop_period_s(self) -> float:
@@ -110,6 +120,11 @@ class StatePublishers:
         if now >= self._next_diag_s:
             self._next_diag_s = max(self._next_diag_s + s.diagnostics_period_s, now)
             self._diag_pub.publish(diagnostic_array(self._control, s.backend, state, now, self.publish_stamps))
+        summary = machine_summary(self._control, state)
+        if summary != self._machine_summary or now >= self._next_machine_s:
+            self._machine_summary = summary
+            self._next_machine_s = now + s.machine_state_period_s
+            self._publish_machine_state(summary, now)
 
     def _publish_joints(self, state: MachineState) -> None:
         joints = state.joints
@@ -144,3 +159,11 @@ class StatePublishers:
             z_synchronised=state.z_actuators.sync_error_m <= il.config.z_sync_tolerance_m,
             z_sync_error=state.z_actuators.sync_error_m,
             fault='; '.join(str(f) for f in il.active_faults)))
+
+    def _publish_machine_state(self, summary: MachineSummary, now: float) -> None:
+        self._machine_pub.publish(MachineStateMsg(
+            header=to_header(now), mode=summary.mode.value, mode_name=summary.mode.label, active=summary.active,
+            referenced=summary.referenced, joint_names=list(JOINT_NAMES),
+            joint_referenced=list(summary.joint_referenced), max_velocity=list(summary.max_velocity),
+            max_acceleration=list(summary.max_acceleration), faults=[code for code, _ in summary.faults],
+            fault_messages=[message for _, message in summary.faults]))

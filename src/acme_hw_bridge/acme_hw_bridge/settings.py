@@ -33,6 +33,7 @@ class BridgeSettings:
     joint_state_rate_hz: float = 100.0
     status_rate_hz: float = 20.0
     diagnostics_period_s: float = 1.0
+    machine_state_period_s: float = 1.0
     max_loop_rate_hz: float = 250.0
     clock_rate_hz: float = 100.0
     goal_tolerance_m: float = 2e-4
@@ -42,7 +43,8 @@ class BridgeSettings:
     def __post_init__(self):
         if self.backend not in _BACKENDS:
             raise ValueError(f'backend: expected one of {_BACKENDS}, got {self.backend!r}')
-        for name in ('joint_state_rate_hz', 'status_rate_hz', 'diagnostics_period_s', 'max_loop_rate_hz',
+        for name in ('joint_state_rate_hz', 'status_rate_hz', 'diagnostics_period_s', 'machine_state_period_s',
+                     'max_loop_rate_hz',
                      'clock_rate_hz', 'goal_tolerance_m', 'goal_tolerance_rad', 'move_timeout_margin_s'):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):

@@ -149,6 +149,12 @@ class SerialBackend(api.Backend):
             self._force_samples.clear()
         return samples
 
+    def motion_limits(self):
+        """Z and the servos as configured (``open`` has checked the servos can do it)."""
+        c = self.config
+        return api.MotionLimits((c.z_max_speed_m_s,) + c.dynamixel_max_velocity,
+                                (c.z_max_acceleration_m_s2,) + c.dynamixel_max_acceleration)
+
     # -- commands ---------------------------------------------------------------------------
     def command_joints(self, goal):
         """Set the goal; raises BackendError only when Z cannot be commanded (I/O board port lost).
@@ -605,7 +611,10 @@ class SerialBackend(api.Backend):
             tool=api.ToolSample(False, math.nan, False, 0.0, stale=True))
         self._faults = {}
         self._servo_goals = {}
-        self._unreferenced = set()   # servo IDs whose turn count was lost (reboot, power loss) since homing
+        # Servo IDs whose position is not known since homing: all of them at open, as the homing
+        # corrections live in this process (the bridge references at configure); then those whose turn
+        # count a reboot or a power loss reset.
+        self._unreferenced = {joint.servo_id for joint in self._joints}
         self._corrections = {joint.servo_id: 0.0 for joint in self._joints}   # from homing: true - mapped
         self._homing_requested = False
         self._homing = None

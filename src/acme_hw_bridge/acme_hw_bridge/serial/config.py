@@ -46,6 +46,7 @@ class SerialConfig:
     io_board_comm_error_tolerance: int = 3
     z_stroke_m: float = 0.076
     z_max_speed_m_s: float = 0.010
+    z_max_acceleration_m_s2: float = 1.0               # what a plan may assume (relays start and stop about at once)
     cycle_period_s: float = 0.01
     reconnect_initial_s: float = 0.05
     reconnect_max_s: float = 2.0
@@ -63,7 +64,8 @@ class SerialConfig:
             raise ValueError(f'{_param("dynamixel_servo_ids")}: expected distinct IDs, got {self.dynamixel_servo_ids}')
         positive = ('dynamixel_pulley_radius_m', 'dynamixel_latency_s', 'io_board_reply_timeout_s',
                     'io_board_min_air_pressure_pa', 'z_stroke_m',
-                    'z_max_speed_m_s', 'cycle_period_s', 'reconnect_initial_s', 'open_timeout_s')
+                    'z_max_speed_m_s', 'z_max_acceleration_m_s2', 'cycle_period_s', 'reconnect_initial_s',
+                    'open_timeout_s')
         for name in positive:
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):
                 raise ValueError(f'{_param(name)}: expected > 0, got {getattr(self, name)!r}')

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..backend import (Backend, BackendNotOpenError, DrillLimits, FaultInjection, ForceSample, JointGoal,
-                       MachineState)
+                       MachineState, MotionLimits)
 from .config import SimConfig
 from .plant import SimMachine
 
@@ -106,6 +106,14 @@ class SimBackend(Backend):
         machine = self._require()
         with self._lock:
             return machine.drain_force_samples()
+
+    def motion_limits(self) -> MotionLimits:
+        """The simulated drives' limits (``SimConfig``: the thesis' speeds)."""
+        c = self.config
+        return MotionLimits((c.z_speed_m_s, c.xy_motor_speed_m_s, c.xy_motor_speed_m_s, c.tilt_speed_rad_s,
+                             c.tilt_speed_rad_s),
+                            (c.z_accel_m_s2, c.xy_motor_accel_m_s2, c.xy_motor_accel_m_s2, c.tilt_accel_rad_s2,
+                             c.tilt_accel_rad_s2))
 
     def command_joints(self, goal: JointGoal) -> None:
         self._call('command_joints', goal)
