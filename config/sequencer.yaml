@@ -27,7 +27,7 @@
     drill_time_margin_s: 5.0           # drill time (and drill_timeout_s) at least this below the bridge's drill_max_on_s
     optimise_order: true               # least CoreXY travel time; false = file order
     journal_dir: ''                    # '' = $ACME_JOURNAL_DIR, else ~/.local/state/acme/journal
-    speeds:                            # planning/estimate only; the bridge enforces the real limits
+    speeds:                            # planning/estimate until the bridge's machine_state gives the limits it enforces
       xy_motor_speed_m_s: 0.062        # thesis 3.7: 62 mm/s
       xy_motor_accel_m_s2: 0.5
       z_speed_m_s: 0.008               # thesis: 6-10 mm/s

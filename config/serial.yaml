@@ -22,8 +22,14 @@
         port: /dev/serial/by-id/usb-FTDI_FT232R_USB_UART-if00-port0   # U2D2 (TTL); by-id survives re-plugging
         baud_rate: 1000000
         servo_ids: [1, 2, 3, 4]       # corexy_a, corexy_b, tilt_b, tilt_a
-        pulley_radius_m: 0.006366     # GT2 20-tooth pulley (pitch radius): belt travel per shaft rad
+        # Default machine: XM430-W210 servos (77 rev/min no-load at 12 V) on GT2 30-tooth pulleys: 77 mm/s
+        # belt speed no-load for the 62 mm/s X-Y. Configure checks every max_velocity against each
+        # servo's model and Velocity Limit register and refuses naming both.
+        pulley_radius_m: 0.0095493    # GT2 30-tooth pulley (pitch radius): belt travel per shaft rad
         tilt_gear_ratio: 1.0          # tilt rad per shaft rad (direct drive)
+        directions: [1, 1, 1, 1]      # per servo: 1, or -1 for one mounted the other way round (joint sign)
+        max_temperature_degc: 70.0    # servo_temperature fault above this (the servos shut down at 80 degC)
+        input_voltage_range_v: [10.5, 14.8]   # servo_voltage fault outside (12 V supply; slow and weak below)
         offsets: [0.0, 0.0, 0.0, 0.0] # joint value at shaft angle 0 (m, m, rad, rad), from homing
         max_velocity: [0.062, 0.062, 0.576, 0.576]   # m/s, m/s, rad/s, rad/s: 62 mm/s X-Y, 5.5 rev/min tilts
         max_acceleration: [0.5, 0.5, 3.0, 3.0]       # m/s^2, m/s^2, rad/s^2, rad/s^2 (servo profile)

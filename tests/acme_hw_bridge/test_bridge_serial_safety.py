@@ -92,6 +92,7 @@ def test_each_device_has_its_own_diagnostic_in_error_while_disconnected(serial_g
 
 def test_a_servo_reboot_unreferences_the_axes_until_home_references_them_again(serial_graph):
     graph, devices = serial_graph
+    graph.watch('machine_state', '/diagnostics')
     graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_READY, 'referenced at configure')
     since = time.monotonic()
     devices.dynamixel.inject_hardware_error(2, HardwareError.OVERLOAD)
@@ -100,9 +101,12 @@ def test_a_servo_reboot_unreferences_the_axes_until_home_references_them_again(s
     assert 'servo_fault: acme_corexy_b' in list(fault.faults)
     home = graph.trigger('home')       # reboots servo 2 (turn count lost), references, goes home
     assert home.success, home.message
+    graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_READY and m.referenced,
+                           'ready once home is done', since=time.monotonic())
     modes = [m.mode_name for m in graph.messages('machine_state', since)]
     seen = [mode for i, mode in enumerate(modes) if i == 0 or modes[i - 1] != mode]
-    assert seen[-3:] == ['referencing', 'moving', 'ready'] and 'unreferenced' in seen, seen
+    expected = iter(seen)     # in this order, others (e.g. a moment ready between referencing and moving) between
+    assert all(mode in expected for mode in ('fault', 'unreferenced', 'referencing', 'moving', 'ready')), seen
     servos = [s for m in graph.messages('/diagnostics', since) for s in m.status if s.name == 'bridge: servos']
     assert any(s.level == DiagnosticStatus.WARN and 'referencing against the hard stops' in s.message
                for s in servos)

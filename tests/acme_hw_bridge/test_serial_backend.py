@@ -18,7 +18,8 @@ from acme_hw_bridge.serial.backend import SerialBackend, SerialConfig
 HOME = (0.076, 0.0275, 0.2395, 0.0, 0.0)
 SPEEDS = (0.010, 0.062, 0.062, 0.5, 0.5)
 TICK_RAD = 2 * math.pi / 4096             # servo position resolution
-RESOLUTION = (1e-6, 0.006366 * TICK_RAD, 0.006366 * TICK_RAD, TICK_RAD, TICK_RAD)   # per joint, m or rad
+PULLEY_M = SerialConfig().dynamixel_pulley_radius_m
+RESOLUTION = (1e-6, PULLEY_M * TICK_RAD, PULLEY_M * TICK_RAD, TICK_RAD, TICK_RAD)   # per joint, m or rad
 
 
 @pytest.fixture
@@ -354,7 +355,7 @@ def test_drill_feed_reports_the_end_sensor(machine, pressed):
     ((0.08,) + HOME[1:], 0.0, r'acme_z: target expected 0\.\.0\.076 m \(actuator stroke\), got 0\.08'),
     ((-0.001,) + HOME[1:], 0.0, r'acme_z: target expected 0\.\.0\.076 m'),
     (HOME, 70000.0, r'stop_at_clamp_force_n: expected 0\.\.65535\.0 N \(I/O-board field\), got 70000\.0'),
-    ((0.076, 11.0) + HOME[2:], 0.0, r'acme_corexy_a: target expected within \+-10\.2 \(256 turns'),
+    ((0.076, 16.0) + HOME[2:], 0.0, r'acme_corexy_a: target expected within \+-15\.4 \(256 turns'),
 ])
 def test_command_refuses_targets_the_hardware_cannot_take(backend, position, force, error):
     with pytest.raises(ValueError, match=error):
@@ -387,7 +388,7 @@ def test_a_board_reset_is_seen_and_the_board_configured_again(machine, backend):
 
 
 def test_a_servo_reboot_loses_the_turn_count_and_homing_against_the_stops_finds_it_again(tmp_path):
-    home = (0.076, 0.0275, 0.2395, 0.0, 0.0)      # corexy_b 37.6 rad: six whole turns
+    home = (0.076, 0.0275, 0.2395, 0.0, 0.0)      # corexy_b 25.1 rad: four whole turns
     with emulated_machine(tmp_path, home_q=home, dynamixel_homing_speed=(0.06, 0.5)) as machine, \
             SerialBackend(machine.config) as backend, fed_watchdog(backend):
         # The homing corrections live in the process: at open no servo counts as referenced, only Z.
@@ -398,7 +399,7 @@ def test_a_servo_reboot_loses_the_turn_count_and_homing_against_the_stops_finds_
         state = wait_until(lambda: not (s := backend.read_state()).faults and not s.joints.stale and s, timeout_s=5.0)
         assert state, backend.read_state()
         lost_turns = (home[2] - state.joints.position[2]) / (2 * math.pi * machine.config.dynamixel_pulley_radius_m)
-        assert lost_turns == pytest.approx(round(lost_turns), abs=0.01) and round(lost_turns) >= 5
+        assert lost_turns == pytest.approx(round(lost_turns), abs=0.01) and round(lost_turns) >= 3
         backend.reference_axes()
         assert wait_until(lambda: not backend.referencing and all(backend.read_state().joints.referenced),
                           timeout_s=30.0)

@@ -87,3 +87,13 @@ def test_sample_grid_estimate_meets_8_s_per_hole_with_5_s_drilling():
 def test_bad_parameters_are_refused(cls, kwargs, match):
     with pytest.raises(ValueError, match=match):
         cls(**kwargs)
+
+
+def test_speeds_from_the_bridges_joint_limits_take_the_slower_motor_and_tilt():
+    speeds = ActuatorSpeeds.from_joint_limits((0.009, 0.062, 0.05, 0.5, 0.4), (1.5, 0.5, 0.6, 3.0, 2.0))
+    assert speeds == ActuatorSpeeds(xy_motor_speed_m_s=0.05, xy_motor_accel_m_s2=0.5, z_speed_m_s=0.009,
+                                    z_accel_m_s2=1.5, tilt_speed_rad_s=0.4, tilt_accel_rad_s2=2.0)
+    with pytest.raises(ValueError, match='expected 5 joint limits each, got 4 speeds'):
+        ActuatorSpeeds.from_joint_limits((0.01,) * 4, (1.0,) * 5)
+    with pytest.raises(ValueError, match='xy_motor_speed_m_s: expected a positive finite number'):
+        ActuatorSpeeds.from_joint_limits((0.01, 0.0, 0.06, 0.5, 0.5), (1.0,) * 5)

@@ -81,6 +81,8 @@ class FaultCode(enum.Enum):
     LOAD_CELL_STUCK = 'load_cell_stuck'      # the load cell repeats the same value
     LOAD_CELL_NOISY = 'load_cell_noisy'      # sample-to-sample scatter above the limit
     SERVO_FAULT = 'servo_fault'              # servo hardware error (overload, overheating, ...)
+    SERVO_TEMPERATURE = 'servo_temperature'  # a servo hotter than its configured maximum (before it shuts down)
+    SERVO_VOLTAGE = 'servo_voltage'          # a servo's supply outside its configured range (weak, slow)
     Z_OUT_OF_SYNC = 'z_out_of_sync'          # the four Z actuators disagree beyond tolerance
     CLAMP_LOST = 'clamp_lost'                # clamp force fell below the threshold while drilling
     DRILL_TIMEOUT = 'drill_timeout'          # the drill stayed on longer than drill_max_on_s

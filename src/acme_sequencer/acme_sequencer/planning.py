@@ -48,6 +48,15 @@ class ActuatorSpeeds:
     def __post_init__(self):
         _require_positive(self)
 
+    @classmethod
+    def from_joint_limits(cls, max_velocity, max_acceleration):
+        """The speeds of per-joint limits in the order (d1, LA, LB, theta4, theta5) (the bridge's
+        ``machine_state``): the slower CoreXY motor and the slower tilt."""
+        v, a = [float(x) for x in max_velocity], [float(x) for x in max_acceleration]
+        if len(v) != 5 or len(a) != 5:
+            raise ValueError(f'expected 5 joint limits each, got {len(v)} speeds and {len(a)} accelerations')
+        return cls(min(v[_LA], v[_LB]), min(a[_LA], a[_LB]), v[_Z], a[_Z], min(v[_TB], v[_TA]), min(a[_TB], a[_TA]))
+
 
 @dataclass(frozen=True)
 class CycleParams:

@@ -6,12 +6,15 @@ Interfaces (relative to the graph's namespace, default ``/acme``):
   service release            std_srvs/Trigger             vacuum off after a job: the cobot may lift ACME
   topic   cell_handshake     acme_msgs_py/CellHandshake   transient-local; READY_FOR_PLACEMENT, ATTACHED,
                                                           DRILLING, DONE, RELEASED, FAULT
-Uses: kinematics/ipk_batch; the bridge's move_to, vacuum, drill, home and its state topics.
+Uses: kinematics/ipk_batch; the bridge's move_to, vacuum, drill, home and its state topics; jobs are
+planned with the speed limits of the bridge's latched machine_state (the ``speeds.*`` parameters until
+one arrives).
 
 Every goal is checked with batch IPK before anything moves. Faults and cancels follow the policy
 of :mod:`acme_sequencer.sequence`: drill off, Z retracted, the hole journalled, then the job stops
 or goes on. Wall-clock watchdogs catch a silent bridge, since sim time stops with it.
 """
+import dataclasses
 import hashlib
 import json
 import math
@@ -34,12 +37,13 @@ from acme_msgs_py.action import Drill, DrillSequence, MoveTo
 from acme_msgs_py.conversions import joint_state_to_vector
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
-from acme_msgs_py.msg import AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
+from acme_msgs_py.msg import (AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, MachineState,
+                              ToolState, VacuumState)
 from acme_msgs_py.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
 from .journal import HoleJournal
-from .planning import retract_d1_m
+from .planning import ActuatorSpeeds, retract_d1_m
 from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings, software_version
@@ -148,6 +152,9 @@ class SequencerNode(Node):
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
         self._handshake = self.create_publisher(CellHandshake, 'cell_handshake', latched)
+        #: The bridge's effective speed limits (its latched machine_state): what plans assume once known.
+        self.bridge_speeds = None
+        self.create_subscription(MachineState, 'machine_state', self._on_machine_state, latched, callback_group=state)
         # Action servers and clients are waitables that two executor threads of a reentrant group
         # can take the same request or reply from (rclpy): each gets a mutually exclusive group.
         # The execute callback runs as an executor task, outside its server's group.
@@ -230,6 +237,13 @@ class SequencerNode(Node):
         except ValueError:
             return
         self._plant.update(q=q, joints_wall_s=time.monotonic())
+
+    def _on_machine_state(self, msg):
+        try:
+            self.bridge_speeds = ActuatorSpeeds.from_joint_limits(msg.max_velocity, msg.max_acceleration)
+        except ValueError as error:
+            self.get_logger().warning(f'machine_state: limits not usable for planning ({error}); '
+                                      'planning with the speeds.* parameters')
 
     def _on_clamp(self, msg):
         self._plant.update(clamp_force_n=float('nan') if msg.stale else msg.force)
@@ -344,7 +358,10 @@ class SequencerNode(Node):
         holes = [HolePose(hole.id, (hole.pose.position.x, hole.pose.position.y, hole.pose.position.z),
                           float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source)
                  for i, hole in enumerate(goal.holes)]
-        validated = validate_job(holes, request, self.settings, self.limits, journal.resume_decisions,
+        # Planned with the speeds the bridge enforces (its machine_state), else the speeds.* parameters.
+        settings = self.settings if self.bridge_speeds is None else \
+            dataclasses.replace(self.settings, speeds=self.bridge_speeds)
+        validated = validate_job(holes, request, settings, self.limits, journal.resume_decisions,
                                  reach=lambda _: (q, response.reachability))
         return validated
 

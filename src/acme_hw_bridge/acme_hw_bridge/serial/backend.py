@@ -114,12 +114,17 @@ class SerialBackend(api.Backend):
                                           name='serial-io-board', daemon=True))
         for thread in self._threads:
             thread.start()
-        if not self._first_cycle.wait(self.config.open_timeout_s):
-            reasons = '; '.join(link.last_error or f'{link.name}: no answer' for link in self._links
-                                if not link.connected) or 'no complete cycle'
-            self._shutdown()
-            raise api.BackendError(f'serial backend: machine unreachable after {self.config.open_timeout_s} s: '
-                                   f'{reasons}')
+        deadline = time.monotonic() + self.config.open_timeout_s
+        while not self._first_cycle.wait(0.02):
+            refused = [link.refused for link in self._links if link.refused]
+            if refused or time.monotonic() > deadline:
+                self._shutdown()
+                if refused:      # the hardware cannot do what the configuration asks: no retry helps
+                    raise ValueError('; '.join(refused))
+                reasons = '; '.join(link.last_error or f'{link.name}: no answer' for link in self._links
+                                    if not link.connected) or 'no complete cycle'
+                raise api.BackendError(f'serial backend: machine unreachable after {self.config.open_timeout_s} s: '
+                                       f'{reasons}')
         self._is_open = True
 
     def close(self):
@@ -285,6 +290,7 @@ class SerialBackend(api.Backend):
             samples = self._bus.read_state()
             stamp = (start + self.now_s()) / 2
             self._check_hardware_errors(samples, stamp)
+            self._check_temperature_and_voltage(samples, stamp)
             if servo_goals:
                 self._bus.write_goals(servo_goals)
         except DynamixelCommError as error:
@@ -468,11 +474,30 @@ class SerialBackend(api.Backend):
         # Current-based position: multi-turn like extended position, with a current limit for homing.
         modes = {joint.servo_id: OperatingMode.CURRENT_BASED_POSITION for joint in self._joints}
         self._bus.setup(modes, self.config.dynamixel_watchdog_timeout_s, accelerations)
+        self._check_speeds()
         self._bus.set_current_limit(list(modes), 1.0)     # a homing run cut short left it lowered
         with self._lock:
             self._homing = None          # a lost bus ends a homing run: home again
             self._servo_goals = {}     # hold where measured: never resume a goal from before the loss
             self._unreferenced.update(self._bus.started_unpowered)
+
+    def _check_speeds(self):
+        """Refuse (ServoSpeedRefused) a configured speed above a servo's model no-load speed or its
+        Velocity Limit register, naming both: a profile velocity above them is silently not reached."""
+        problems = []
+        for index, (joint, wanted) in enumerate(zip(self._joints, self.config.dynamixel_max_velocity)):
+            model = self._bus.models[joint.servo_id]
+            no_load, register = model.no_load_rad_s * abs(joint.scale), \
+                self._bus.velocity_limits_rad_s[joint.servo_id] * abs(joint.scale)
+            if wanted > min(no_load, register) * (1 + 1e-9):
+                unit = 'm/s' if index < 2 else 'rad/s'
+                problems.append(
+                    f'serial.dynamixel.max_velocity[{index}] ({joint.joint_name}) {wanted:g} {unit} is above what '
+                    f'servo {joint.servo_id} can do: {model.name} no-load speed {model.no_load_rev_min:g} rev/min = '
+                    f'{no_load:.4g} {unit}, Velocity Limit register {register / abs(joint.scale) * 60 / (2 * math.pi):.1f} '
+                    f'rev/min = {register:.4g} {unit} (scale {abs(joint.scale):g} per shaft rad)')
+        if problems:
+            raise ServoSpeedRefused('; '.join(problems))
 
     def _connect_board(self, link):
         link.open_port(self.config.io_board_port, self.config.io_board_baud_rate, self.config.lock_dir)
@@ -560,6 +585,29 @@ class SerialBackend(api.Backend):
                     self._faults[key] = api.Fault(
                         api.FaultCode.SERVO_FAULT, api.Subsystem.SERVOS, joint.joint_name,
                         f'{joint.joint_name}: {names} error (hardware error status 0x{int(bits):02X})', stamp)
+
+    def _check_temperature_and_voltage(self, samples, stamp):
+        """A fault per servo while it is hotter than the configured maximum or its supply is outside the
+        configured range (reported while it lasts; the bridge latches it). The servo's own overheating
+        error comes later (its Temperature Limit); a low supply only makes it weak and slow."""
+        max_degc = self.config.dynamixel_max_temperature_degc
+        low_v, high_v = self.config.dynamixel_input_voltage_range_v
+        with self._lock:
+            for joint in self._joints:
+                sample = samples[joint.servo_id]
+                checks = (
+                    ('servo_temperature', api.FaultCode.SERVO_TEMPERATURE, sample.temperature_degc > max_degc,
+                     f'{joint.joint_name}: temperature {sample.temperature_degc:.0f} degC above '
+                     f'serial.dynamixel.max_temperature_degc {max_degc:g} degC'),
+                    ('servo_voltage', api.FaultCode.SERVO_VOLTAGE, not low_v <= sample.input_voltage_v <= high_v,
+                     f'{joint.joint_name}: input voltage {sample.input_voltage_v:.1f} V outside '
+                     f'serial.dynamixel.input_voltage_range_v [{low_v:g}, {high_v:g}] V'))
+                for kind, code, present, message in checks:
+                    key = (kind, joint.joint_name)
+                    if not present:
+                        self._faults.pop(key, None)
+                    elif key not in self._faults:
+                        self._faults[key] = api.Fault(code, api.Subsystem.SERVOS, joint.joint_name, message, stamp)
 
     def _clear_servo_faults(self):
         with self._lock:
@@ -692,6 +740,10 @@ class SerialBackend(api.Backend):
                 for link in self._links}
 
 
+class ServoSpeedRefused(ValueError):
+    """The configured speeds exceed what the servos on the bus can do (open fails with it, no retry)."""
+
+
 class _Link:
     """One serial device's port, its reconnection schedule and error counters (worker thread only)."""
 
@@ -702,6 +754,7 @@ class _Link:
         self.connected = False
         self.stale = True
         self.last_error = ''
+        self.refused = ''                  # why the device cannot serve this configuration (open fails)
         self.last_success_s = math.inf     # time of the last good exchange (now_s), inf before the first
         self.watchdog_rearms = 0
         self.clear_requested = False       # clear_faults() asked; the worker does it at its next cycle
@@ -722,6 +775,11 @@ class _Link:
             return False
         try:
             connect(self)
+        except ServoSpeedRefused as error:
+            self.refused = self.last_error = f'{self.name}: {error}'
+            self.disconnect()
+            self._next_attempt_s = now + self.backoff.next_delay_s()
+            return False
         except (*_PORT_ERRORS, DynamixelCommError, IoBoardTimeout, IoBoardRefused, ValueError) as error:
             self.last_error = f'{self.name}: cannot open {self.path}: {error}'
             self.disconnect()

@@ -25,8 +25,11 @@ class SerialConfig:
     dynamixel_port: str = '/dev/ttyUSB0'
     dynamixel_baud_rate: int = 1_000_000
     dynamixel_servo_ids: tuple = (1, 2, 3, 4)
-    dynamixel_pulley_radius_m: float = 0.006366       # GT2 20-tooth pulley, pitch radius
+    dynamixel_pulley_radius_m: float = 0.0095493      # GT2 30-tooth pulley, pitch radius (XM430-W210: 77 mm/s)
     dynamixel_tilt_gear_ratio: float = 1.0
+    dynamixel_directions: tuple = (1, 1, 1, 1)        # +1, or -1 for a servo mounted the other way round
+    dynamixel_max_temperature_degc: float = 70.0       # servo_temperature fault above (the servos shut down at 80)
+    dynamixel_input_voltage_range_v: tuple = (10.5, 14.8)   # servo_voltage fault outside (12 V supply)
     dynamixel_offsets: tuple = (0.0, 0.0, 0.0, 0.0)  # joint value at shaft angle 0 (m, m, rad, rad)
     dynamixel_max_velocity: tuple = (0.062, 0.062, 0.576, 0.576)       # m/s, m/s, rad/s, rad/s
     dynamixel_max_acceleration: tuple = (0.5, 0.5, 3.0, 3.0)            # m/s^2, m/s^2, rad/s^2, rad/s^2
@@ -72,6 +75,19 @@ class SerialConfig:
         for name in ('dynamixel_max_velocity', 'dynamixel_max_acceleration'):
             if not all(v > 0 for v in getattr(self, name)):
                 raise ValueError(f'{_param(name)}: expected values > 0, got {getattr(self, name)}')
+        object.__setattr__(self, 'dynamixel_directions', tuple(self.dynamixel_directions))
+        if len(self.dynamixel_directions) != len(SERVO_JOINTS) or not all(
+                d in (1, -1) for d in self.dynamixel_directions):
+            raise ValueError(f'{_param("dynamixel_directions")}: expected {len(SERVO_JOINTS)} values, each 1 or -1 '
+                             f'{SERVO_JOINTS}, got {self.dynamixel_directions}')
+        object.__setattr__(self, 'dynamixel_input_voltage_range_v', tuple(self.dynamixel_input_voltage_range_v))
+        low_v, high_v = (self.dynamixel_input_voltage_range_v + (math.nan, math.nan))[:2]
+        if len(self.dynamixel_input_voltage_range_v) != 2 or not 0.0 < low_v < high_v:
+            raise ValueError(f'{_param("dynamixel_input_voltage_range_v")}: expected (low, high) V with 0 < low < high, '
+                             f'got {self.dynamixel_input_voltage_range_v}')
+        if not 0.0 < self.dynamixel_max_temperature_degc <= 100.0:
+            raise ValueError(f'{_param("dynamixel_max_temperature_degc")}: expected 0..100 degC, '
+                             f'got {self.dynamixel_max_temperature_degc}')
         object.__setattr__(self, 'dynamixel_homing_speed', tuple(self.dynamixel_homing_speed))
         if len(self.dynamixel_homing_speed) != 2 or not all(v > 0 for v in self.dynamixel_homing_speed):
             raise ValueError(f'{_param("dynamixel_homing_speed")}: expected 2 speeds > 0 (X-Y m/s, tilts rad/s), '
@@ -128,8 +144,10 @@ class SerialConfig:
     def servo_joints(self):
         """`ServoJoint` per servo, in the order (corexy_a, corexy_b, tilt_b, tilt_a)."""
         scales = (self.dynamixel_pulley_radius_m,) * 2 + (self.dynamixel_tilt_gear_ratio,) * 2
-        return tuple(ServoJoint(name, servo_id, scale, offset) for name, servo_id, scale, offset in
-                     zip(SERVO_JOINTS, self.dynamixel_servo_ids, scales, self.dynamixel_offsets))
+        return tuple(ServoJoint(name, servo_id, direction * scale, offset)
+                     for name, servo_id, scale, direction, offset in
+                     zip(SERVO_JOINTS, self.dynamixel_servo_ids, scales, self.dynamixel_directions,
+                         self.dynamixel_offsets))
 
 
 def _param(field_name):

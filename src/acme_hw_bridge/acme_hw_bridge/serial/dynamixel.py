@@ -2,9 +2,11 @@
 
 ACME's CoreXY motors A and B and the two tilt axes are X-series servos (XM430/XM540/XL430 share
 the control-table addresses used here). `DynamixelBus` does what the bridge needs per cycle: one
-Sync Read of present current, velocity and position, one Sync Write of goal positions, the
-hardware error status of any servo that raises the Alert bit, and the bus watchdog that stops the
-servos when the bridge goes silent. SDK integer result codes become `DynamixelCommError`.
+Sync Read of present current, velocity, position, input voltage and temperature, one Sync Write of
+goal positions, the hardware error status of any servo that raises the Alert bit, and the bus
+watchdog that stops the servos when the bridge goes silent. At setup it identifies each servo's
+model (`SERVO_MODELS`: its no-load speed) and reads its Velocity Limit register: a goal speed above
+either is not reached. SDK integer result codes become `DynamixelCommError`.
 
 The transport is the SDK's `PortHandler`, adapted (`BridgePortHandler`) to use a port opened by
 `port.open_serial_port` (exclusive, locked, low latency), a packet timeout from our latency figure
@@ -18,7 +20,7 @@ import select
 import dynamixel_sdk as sdk
 
 __all__ = [
-    'ADDR', 'OperatingMode', 'HardwareError', 'ServoModel', 'SERVO_MODELS', 'BUS_WATCHDOG_UNIT_S',
+    'ADDR', 'OperatingMode', 'HardwareError', 'ServoModel', 'SERVO_MODELS', 'BUS_WATCHDOG_UNIT_S', 'SHUTDOWN_ERRORS',
     'STATUS_ALERT_BIT', 'DynamixelCommError', 'ServoSample', 'ServoJoint', 'BridgePortHandler', 'DynamixelBus',
 ]
 
@@ -29,6 +31,10 @@ class ADDR:
     MODEL_NUMBER = (0, 2)
     ID = (7, 1)
     OPERATING_MODE = (11, 1)
+    TEMPERATURE_LIMIT = (31, 1)     # EEPROM, 1 degC: overheating error (torque off) at or above it
+    MAX_VOLTAGE_LIMIT = (32, 2)     # EEPROM, 0.1 V: input voltage error outside [min, max]
+    MIN_VOLTAGE_LIMIT = (34, 2)
+    VELOCITY_LIMIT = (44, 4)        # EEPROM, 0.229 rev/min: no profile velocity runs faster
     TORQUE_ENABLE = (64, 1)
     HARDWARE_ERROR_STATUS = (70, 1)
     BUS_WATCHDOG = (98, 1)
@@ -39,9 +45,10 @@ class ADDR:
     PRESENT_CURRENT = (126, 2)      # XL430: present load, 0.1 % of the maximum torque
     PRESENT_VELOCITY = (128, 4)
     PRESENT_POSITION = (132, 4)
-    PRESENT_TEMPERATURE = (146, 1)
-    # One Sync Read block: current, velocity, position (10 bytes).
-    STATE_BLOCK = (126, 10)
+    PRESENT_INPUT_VOLTAGE = (144, 2)  # 0.1 V
+    PRESENT_TEMPERATURE = (146, 1)    # 1 degC
+    # One Sync Read block: current, velocity, position ... input voltage, temperature (21 bytes).
+    STATE_BLOCK = (126, 21)
     # One Sync Write block: profile velocity then goal position (8 bytes).
     GOAL_BLOCK = (112, 8)
 
@@ -66,26 +73,33 @@ class HardwareError(enum.IntFlag):
 
 @dataclasses.dataclass(frozen=True)
 class ServoModel:
-    """Units of one servo model: position, velocity and current per control-table unit."""
+    """One servo model: current per control-table unit, torque per ampere, speed."""
 
     name: str
     model_number: int
     current_a_per_unit: float    # NaN where address 126 is a load (XL430), not a current
     torque_n_m_per_a: float      # stall torque / stall current at 12 V (datasheet), a linear estimate
+    no_load_rev_min: float       # no-load speed at the rated voltage (datasheet): no load runs faster
+
+    @property
+    def no_load_rad_s(self):
+        return self.no_load_rev_min * 2 * math.pi / 60
 
 
 POSITION_RAD_PER_UNIT = 2 * math.pi / 4096
 VELOCITY_RAD_S_PER_UNIT = 0.229 * 2 * math.pi / 60          # 0.229 rev/min
 ACCELERATION_RAD_S2_PER_UNIT = 214.577 * 2 * math.pi / 3600  # 214.577 rev/min^2
 BUS_WATCHDOG_UNIT_S = 0.020
+#: Errors in the X-series Shutdown register's default (52): the servo turns its torque off and keeps it off.
+SHUTDOWN_ERRORS = HardwareError.OVERHEATING | HardwareError.ELECTRICAL_SHOCK | HardwareError.OVERLOAD
 CURRENT_LIMIT_UNITS = 1193          # X-series Current Limit default (address 38), 2.69 mA units
 STATUS_ALERT_BIT = 0x80
 SERVO_MODELS = {model.model_number: model for model in (
-    ServoModel('XM430-W350', 1020, 2.69e-3, 4.1 / 2.3),
-    ServoModel('XM430-W210', 1030, 2.69e-3, 3.0 / 2.3),
-    ServoModel('XM540-W270', 1120, 2.69e-3, 10.6 / 4.4),
-    ServoModel('XM540-W150', 1130, 2.69e-3, 7.3 / 4.4),
-    ServoModel('XL430-W250', 1060, math.nan, math.nan),
+    ServoModel('XM430-W350', 1020, 2.69e-3, 4.1 / 2.3, 46.0),
+    ServoModel('XM430-W210', 1030, 2.69e-3, 3.0 / 2.3, 77.0),
+    ServoModel('XM540-W270', 1120, 2.69e-3, 10.6 / 4.4, 30.0),
+    ServoModel('XM540-W150', 1130, 2.69e-3, 7.3 / 4.4, 53.0),
+    ServoModel('XL430-W250', 1060, math.nan, math.nan, 57.0),
 )}
 
 
@@ -109,6 +123,10 @@ class ServoSample:
         Shaft torque estimated from the current, N m (NaN without a current sensor).
     alert : bool
         The status packet carried the Alert bit: read `DynamixelBus.read_hardware_error`.
+    input_voltage_v : float
+        Supply voltage at the servo, V.
+    temperature_degc : float
+        Internal temperature, degC.
     """
 
     position_rad: float
@@ -116,6 +134,8 @@ class ServoSample:
     current_a: float
     torque_n_m: float
     alert: bool
+    input_voltage_v: float = math.nan
+    temperature_degc: float = math.nan
 
 
 @dataclasses.dataclass(frozen=True)
@@ -225,6 +245,7 @@ class DynamixelBus:
         self.servo_ids = tuple(servo_ids)
         self.packets = sdk.PacketHandler(2.0)
         self.models = {}
+        self.velocity_limits_rad_s = {}   # Velocity Limit register per servo, read at setup
         self.watchdog_units = 0
         self.started_unpowered = []     # IDs whose torque was off at the last setup (turn count lost)
         self._sync_read = _SyncReadKeepingErrors(self.port, self.packets, *ADDR.STATE_BLOCK)
@@ -266,6 +287,7 @@ class DynamixelBus:
             if model_number not in SERVO_MODELS:
                 raise ValueError(f'servo {servo_id}: expected a model in {sorted(SERVO_MODELS)}, got {model_number}')
             self.models[servo_id] = SERVO_MODELS[model_number]
+            self.velocity_limits_rad_s[servo_id] = self._read4(servo_id, ADDR.VELOCITY_LIMIT) * VELOCITY_RAD_S_PER_UNIT
             torque_on = self._read1(servo_id, ADDR.TORQUE_ENABLE)
             if not torque_on:
                 # Torque off: powered up or rebooted since anyone enabled it, so its turn count
@@ -282,7 +304,10 @@ class DynamixelBus:
         self.hold_position()
         self.watchdog_units = watchdog_units
         for servo_id in self.servo_ids:
-            self._write(servo_id, ADDR.TORQUE_ENABLE, 1)
+            # A servo with a shutdown error latched (overheating, overload, ...) refuses the torque until a
+            # reboot clears it: it is set up all the same, torque off; its error shows in the cycle.
+            if not self.read_hardware_error(servo_id) & SHUTDOWN_ERRORS:
+                self._write(servo_id, ADDR.TORQUE_ENABLE, 1)
             self._write(servo_id, ADDR.BUS_WATCHDOG, watchdog_units)
 
     def set_current_limit(self, servo_ids, fraction):
@@ -328,6 +353,7 @@ class DynamixelBus:
             current_raw = int.from_bytes(data[0:2], 'little', signed=True)
             velocity_raw = int.from_bytes(data[2:6], 'little', signed=True)
             position_raw = int.from_bytes(data[6:10], 'little', signed=True)
+            voltage_raw = int.from_bytes(data[18:20], 'little')
             model = self.models.get(servo_id)
             current_a = current_raw * model.current_a_per_unit if model else math.nan
             samples[servo_id] = ServoSample(
@@ -335,7 +361,8 @@ class DynamixelBus:
                 velocity_rad_s=velocity_raw * VELOCITY_RAD_S_PER_UNIT,
                 current_a=current_a,
                 torque_n_m=current_a * model.torque_n_m_per_a if model else math.nan,
-                alert=bool(self._sync_read.errors[servo_id] & STATUS_ALERT_BIT))
+                alert=bool(self._sync_read.errors[servo_id] & STATUS_ALERT_BIT),
+                input_voltage_v=voltage_raw * 0.1, temperature_degc=float(data[20]))
         return samples
 
     def write_goals(self, goals):
@@ -388,6 +415,10 @@ class DynamixelBus:
     def _read1(self, servo_id, address):
         return self._check(servo_id, f'read address {address[0]}',
                            *self.packets.read1ByteTxRx(self.port, servo_id, address[0]))
+
+    def _read4(self, servo_id, address):
+        return self._check(servo_id, f'read address {address[0]}',
+                           *self.packets.read4ByteTxRx(self.port, servo_id, address[0]))
 
     def _write(self, servo_id, address, value):
         start, size = address

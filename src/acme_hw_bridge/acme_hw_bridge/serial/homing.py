@@ -4,7 +4,7 @@ Why hard stops and not switches: the carriage and the tilts already have mechani
 (the sim's workspace and the +-12 deg tilt stops), the servos run in current-based position mode
 (multi-turn, like extended position, with a current limit), and a stall against a stop at a
 limited current is repeatable to about a tenth of a millimetre on the belt, which is all a lost
-turn count needs (a lost turn is 40 mm). Switches would need wiring, inputs and debouncing for
+turn count needs (a lost turn is 60 mm on the 30-tooth pulley). Switches would need wiring, inputs and debouncing for
 no better repeatability here.
 
 The procedure, one stage after the other, each jogging at the homing speed with the current at

@@ -4,11 +4,17 @@ Written from the ROBOTIS e-Manual (Protocol 2.0, X-series control table), indepe
 SDK it is tested against: its own CRC-16 (poly 0x8005), byte stuffing, instruction parser and
 status packets. Implemented: Ping, Read, Write, Reboot, Sync Read, Sync Write; the control-table
 fields the bridge uses (torque, operating mode, hardware error status, bus watchdog, profile,
-goal and present position/velocity/current). Servos move toward their goal at the profile
-velocity. Injections beyond `PtyDevice`'s: hardware error bits (torque off, Alert bit set until a
-reboot) and silent servos. The bus watchdog trips when no instruction reaches a servo with torque
-on for Bus Watchdog x 20 ms: the servo holds its position, refuses goal writes with a data range
-error until Bus Watchdog is written 0, and `watchdog_tripped` is set.
+goal and present position/velocity/current, input voltage, temperature, the Velocity, Temperature
+and Voltage Limit registers). Servos move toward their goal at the profile velocity, but never faster
+than their Velocity Limit register nor than the model's no-load speed at the present input voltage
+(a goal speed above those is silently not reached, as on the real servo). Injections beyond
+`PtyDevice`'s: hardware error bits (torque off, Alert bit set until a reboot), silent servos, the
+temperature (at or above the Temperature Limit: overheating error, torque off, latched; a reboot of
+a servo still too hot trips again at once) and the input voltage (outside the Voltage Limits: input
+voltage error and Alert bit while it lasts; the torque stays on, as Shutdown's default leaves that
+error out). The bus watchdog trips when no instruction reaches a servo with torque on for Bus
+Watchdog x 20 ms: the servo holds its position, refuses goal writes with a data range error until
+Bus Watchdog is written 0, and `watchdog_tripped` is set.
 """
 import dataclasses
 import math
@@ -16,7 +22,8 @@ import threading
 import time
 
 from acme_hw_bridge.serial.dynamixel import (ACCELERATION_RAD_S2_PER_UNIT, ADDR, BUS_WATCHDOG_UNIT_S,
-                                             POSITION_RAD_PER_UNIT, STATUS_ALERT_BIT, VELOCITY_RAD_S_PER_UNIT)
+                                             POSITION_RAD_PER_UNIT, SERVO_MODELS, SHUTDOWN_ERRORS,
+                                             STATUS_ALERT_BIT, VELOCITY_RAD_S_PER_UNIT, HardwareError)
 from acme_hw_bridge.serial.emulators.pty_device import PtyDevice
 
 __all__ = ['crc16_dynamixel', 'stuff', 'unstuff', 'build_packet', 'EmulatedServo', 'DynamixelBusEmulator']
@@ -29,7 +36,12 @@ ERR_RESULT_FAIL, ERR_INSTRUCTION, ERR_CRC, ERR_DATA_RANGE, ERR_DATA_LENGTH, ERR_
 _TABLE_BYTES = 256
 _EEPROM_END = 64
 _WATCHDOG_TRIPPED = 0xFF
-_DEFAULT_VELOCITY_LIMIT_UNITS = 200     # used when Profile Velocity is 0 (unlimited): ~48 rev/min
+# Velocity Limit register (address 44) as shipped, per model number: 0.229 rev/min units.
+_VELOCITY_LIMIT_UNITS = {1020: 200, 1030: 330, 1120: 128, 1130: 230, 1060: 265}
+_TEMPERATURE_LIMIT_DEGC = {1060: 72}    # the others ship with 80 degC
+_RATED_VOLTAGE_V = 12.0                  # the models' no-load speeds are given at 12 V
+_SHUTDOWN_ERRORS = int(SHUTDOWN_ERRORS)
+_OVERHEATING, _INPUT_VOLTAGE = int(HardwareError.OVERHEATING), int(HardwareError.INPUT_VOLTAGE)
 _CURRENT_UNITS_PER_RAD_S = 20.0        # friction-like current rise with speed, arbitrary but plausible
 _MAX_STEP_S = 0.002
 _CURRENT_LIMIT_UNITS = 1193             # XM430 Current Limit default (3.2 A): Goal Current 0 means this
@@ -91,6 +103,8 @@ class EmulatedServo:
     # only while powered: a reboot or a power cycle starts the count again within one turn.
     turn_offset_rad: float = 0.0
     blocked: bool = False      # pushed against an end stop of the mechanism (see DynamixelBusEmulator.stage)
+    input_voltage_v: float = 12.0
+    temperature_degc: float = 35.0
 
     def __post_init__(self):
         self.table = bytearray(_TABLE_BYTES)
@@ -99,6 +113,10 @@ class EmulatedServo:
         self.put(ADDR.ID, self.servo_id)
         self.put((8, 1), 3)                       # baud rate 1 Mbps
         self.put(ADDR.OPERATING_MODE, 3)
+        self.put(ADDR.TEMPERATURE_LIMIT, _TEMPERATURE_LIMIT_DEGC.get(self.model_number, 80))
+        self.put(ADDR.MAX_VOLTAGE_LIMIT, 160)
+        self.put(ADDR.MIN_VOLTAGE_LIMIT, 95)
+        self.put(ADDR.VELOCITY_LIMIT, _VELOCITY_LIMIT_UNITS.get(self.model_number, 200))
         self.goal_rad = self.position_rad
         self.last_instruction_s = time.monotonic()
         self.watchdog_tripped = threading.Event()
@@ -126,7 +144,31 @@ class EmulatedServo:
             self._step(now_s - dt_s + step_s, step_s)
             dt_s -= step_s
 
+    def _check_limits(self):
+        """The servo's own protections: overheating latches and cuts the torque; an input voltage outside
+        the limits only raises its error bit while it lasts (it is not in Shutdown)."""
+        error = self.get(ADDR.HARDWARE_ERROR_STATUS)     # plain ints: this runs at every 2 ms step
+        if self.temperature_degc >= self.get(ADDR.TEMPERATURE_LIMIT):
+            error |= _OVERHEATING
+        volts_tenths = round(self.input_voltage_v * 10)
+        if not self.get(ADDR.MIN_VOLTAGE_LIMIT) <= volts_tenths <= self.get(ADDR.MAX_VOLTAGE_LIMIT):
+            error |= _INPUT_VOLTAGE
+        else:
+            error &= ~_INPUT_VOLTAGE
+        self.put(ADDR.HARDWARE_ERROR_STATUS, error)
+        if error & _SHUTDOWN_ERRORS and self.torque_on:
+            self.put(ADDR.TORQUE_ENABLE, 0)
+            self.goal_rad = self.position_rad
+
+    @property
+    def max_speed_rad_s(self):
+        """Fastest the shaft turns now: Velocity Limit, and the model's no-load speed at this voltage."""
+        model = SERVO_MODELS.get(self.model_number)
+        no_load = model.no_load_rad_s * self.input_voltage_v / _RATED_VOLTAGE_V if model else math.inf
+        return min(self.get(ADDR.VELOCITY_LIMIT) * VELOCITY_RAD_S_PER_UNIT, no_load)
+
     def _step(self, now_s, dt_s):
+        self._check_limits()
         watchdog = self.get(ADDR.BUS_WATCHDOG)
         if (self.torque_on and 0 < watchdog <= 127
                 and now_s - self.last_instruction_s > watchdog * BUS_WATCHDOG_UNIT_S):
@@ -136,8 +178,8 @@ class EmulatedServo:
         if not self.torque_on:
             self.velocity_rad_s = 0.0
             return
-        speed_units = self.get(ADDR.PROFILE_VELOCITY) or _DEFAULT_VELOCITY_LIMIT_UNITS
-        max_speed = speed_units * VELOCITY_RAD_S_PER_UNIT
+        profile = self.get(ADDR.PROFILE_VELOCITY) * VELOCITY_RAD_S_PER_UNIT or math.inf   # 0: unlimited
+        max_speed = min(profile, self.max_speed_rad_s)
         accel_units = self.get(ADDR.PROFILE_ACCELERATION)
         error = self.goal_rad - self.position_rad
         reachable = abs(error) / dt_s if dt_s > 0 else 0.0
@@ -159,7 +201,8 @@ class EmulatedServo:
         if self.blocked:    # against a stop the position loop drives the current up to Goal Current
             current_units = self.get(ADDR.GOAL_CURRENT) or _CURRENT_LIMIT_UNITS
         self.put(ADDR.PRESENT_CURRENT, round(current_units) if self.torque_on else 0)
-        self.put(ADDR.PRESENT_TEMPERATURE, 35)
+        self.put(ADDR.PRESENT_INPUT_VOLTAGE, round(self.input_voltage_v * 10))
+        self.put(ADDR.PRESENT_TEMPERATURE, round(self.temperature_degc))
 
     def write(self, start, data):
         """Apply a Write instruction; returns the status error number (0 = done)."""
@@ -173,8 +216,8 @@ class EmulatedServo:
             return ERR_DATA_RANGE
         torque_start = ADDR.TORQUE_ENABLE[0]
         if start <= torque_start < start + len(data) and data[torque_start - start] == 1 \
-                and self.get(ADDR.HARDWARE_ERROR_STATUS):
-            return ERR_RESULT_FAIL   # no torque with a hardware error latched
+                and self.get(ADDR.HARDWARE_ERROR_STATUS) & _SHUTDOWN_ERRORS:
+            return ERR_RESULT_FAIL   # no torque with a shutdown error latched
         self.table[start:start + len(data)] = data
         if writes_goal:
             self.goal_rad = self.get(ADDR.GOAL_POSITION) * POSITION_RAD_PER_UNIT + self.turn_offset_rad
@@ -192,6 +235,7 @@ class EmulatedServo:
         self.goal_rad = self.position_rad
         self.velocity_rad_s = 0.0
         self.watchdog_tripped.clear()
+        self._check_limits()       # still too hot: the error is back at once
 
 
 class DynamixelBusEmulator(PtyDevice):
@@ -225,6 +269,16 @@ class DynamixelBusEmulator(PtyDevice):
         """One servo loses power and comes back (a loose connector): torque off, RAM cleared, turn count lost."""
         with self._lock:
             self.servos[servo_id].reboot()
+
+    def set_temperature(self, servo_id, temperature_degc):
+        """The servo's internal temperature, degC (a stalled or overloaded motor heats up)."""
+        with self._lock:
+            self.servos[servo_id].temperature_degc = float(temperature_degc)
+
+    def set_input_voltage(self, servo_id, volts):
+        """The supply voltage at one servo, V (a sagging supply or a bad connector)."""
+        with self._lock:
+            self.servos[servo_id].input_voltage_v = float(volts)
 
     def set_silent(self, servo_id, silent=True):
         """Make one servo stop answering (a broken daisy-chain cable)."""

@@ -23,6 +23,7 @@ from acme_hw_bridge.serial.config import SerialConfig
 __all__ = ['EmulatedMachine', 'emulated_machine', 'wait_until', 'fed_watchdog', 'press_and_attach', 'DRILL_LIMITS']
 
 STAGE_X_M, STAGE_Y_M = (0.0, 0.302), (0.0, 0.237)    # the carriage's travel between its end stops (3.4)
+XM430_W210 = 1030                                      # model number of the default machine's servos
 # Timing for a shared 2-core test machine: short enough for fast tests, long enough not to flake.
 TEST_TIMING = dict(dynamixel_latency_s=0.02, io_board_reply_timeout_s=0.05, io_board_watchdog_timeout_s=1.0,
                    reconnect_initial_s=0.02, reconnect_max_s=0.2, open_timeout_s=3.0)
@@ -38,7 +39,7 @@ class EmulatedMachine:
 
 
 @contextlib.contextmanager
-def emulated_machine(directory, home_q=tuple(ak.HOME_Q), **config_overrides):
+def emulated_machine(directory, home_q=tuple(ak.HOME_Q), servo_model_number=XM430_W210, **config_overrides):
     """Start both emulators in `directory` (ptys, symlinks, lock files) with the joints at `home_q`.
 
     Parameters
@@ -47,6 +48,8 @@ def emulated_machine(directory, home_q=tuple(ak.HOME_Q), **config_overrides):
         Where the symlinks ``dynamixel`` and ``io_board`` and the port lock files go.
     home_q : sequence of 5 float
         Initial q (m, rad); the Z stroke of the board is home_q[0].
+    servo_model_number : int
+        Model of the four servos (default the XM430-W210 that config/serial.yaml's speeds need).
     **config_overrides
         `SerialConfig` fields to change from the defaults and `TEST_TIMING`.
     """
@@ -54,7 +57,7 @@ def emulated_machine(directory, home_q=tuple(ak.HOME_Q), **config_overrides):
     config = SerialConfig(**{**TEST_TIMING, 'dynamixel_port': os.path.join(directory, 'dynamixel'),
                              'io_board_port': os.path.join(directory, 'io_board'), 'lock_dir': directory,
                              'z_stroke_m': home_q[0], **config_overrides})
-    servos = [EmulatedServo(joint.servo_id, position_rad=joint.to_shaft(q))
+    servos = [EmulatedServo(joint.servo_id, model_number=servo_model_number, position_rad=joint.to_shaft(q))
               for joint, q in zip(config.servo_joints(), home_q[1:])]
     for servo in servos:   # powered and set up by an earlier run: the turn count holds
         servo.put(ADDR.OPERATING_MODE, int(OperatingMode.CURRENT_BASED_POSITION))
