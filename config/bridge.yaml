@@ -1,5 +1,6 @@
 # Hardware bridge (issue 3): ROS params file of the lifecycle node `bridge`. SI units (m, rad, N, Pa, s).
-#   acme-bridge --ros-args -r __ns:=/acme -r /clock:=/acme/clock --params-file config/bridge.yaml
+#   acme-bridge --ros-args -r __ns:=/acme -r /clock:=/acme/clock --params-file config/bridge.yaml \
+#               --params-file config/kinematics.yaml      # kinematic_model, the one switch (default thesis_table_4_1)
 # For the real machine add config/serial.yaml (it sets `backend: serial` and the `serial.*` names).
 # Every name is validated at configure; a bad one fails the transition naming it.
 /**/bridge:
@@ -42,7 +43,14 @@
       seed: 0
       initial_q: [0.076, 0.0275, 0.2395, 0.0, 0.0]   # home
       z_speed_m_s: 0.008          # 6-10 mm/s
-      panel_contact_d1_m: 0.030   # d1 at which the nose meets the panel (TCP z = d1 - 0.05775 m)
+      panel_contact_d1_m: 0.030   # d1 at which the nose meets the panel at its apex (TCP z = d1 - 0.05775 m)
+      panel_shape: plane          # plane | cylinder | sphere | saddle | grid (sim/panel.py)
+      panel_apex_xy_m: [0.2944, 0.28547]   # panel origin (a curved shape's apex) in {0}: the TCP at home
+      panel_yaw_rad: 0.0          # panel turned about z0; 0: a cylinder's axis along x0 (normals lean along y0)
+      panel_radius_m: 1.0         # cylinder / sphere radius, saddle's convex radius
+      panel_second_radius_m: 1.0  # saddle's concave radius
+      panel_grid_file: ''         # grid: CSV x_m,y_m,z_m,nx,ny,nz in the panel frame
+      nose_radius_m: 0.015        # flat nose face (thesis 3.3: 30 mm); pressed at a tilt its rim bears first
       contact_stiffness_n_per_m: 2.77e6   # Appendix C suction-cup normal test (Table 4-3: 3.37e6 per cup)
       actuator_force_limit_n: 2000.0      # stall force of the four Z actuators together
       load_cell_rate_hz: 80.0     # HX711: 10 or 80

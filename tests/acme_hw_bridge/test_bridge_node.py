@@ -24,7 +24,7 @@ from acme_hw_bridge.bridge_node import BridgeNode, BridgeSettings
 from acme_hw_bridge.interlocks import InterlockConfig
 from acme_hw_bridge.sim import SimConfig
 from acme_msgs_py.action import MoveTo
-from acme_msgs_py.conversions import matrix_to_pose
+from acme_msgs_py.conversions import matrix_to_pose, pose_to_matrix
 from acme_msgs_py.joints import JOINT_NAMES
 from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
 from acme_msgs_py.srv import InjectFault
@@ -278,6 +278,21 @@ def test_cartesian_move_travels_at_height_and_gives_feedback(graph):
     assert len(feedback) > 3 and feedback[0].remaining > feedback[-1].remaining
 
 
+@pytest.mark.parametrize('graph', [{'kinematic_model': 'gimbal', 'sim.panel_shape': 'cylinder', 'sim.panel_radius_m': 0.6}],
+                         indirect=True, ids=['gimbal-barrel'])
+def test_gimbal_bridge_follows_a_barrel_normal_and_publishes_the_tilt_error(graph):
+    gimbal = ak.Geometry(model='gimbal')
+    x, y, _ = ak.fpk(ak.HOME_Q)[:3, 3]
+    height, normal = graph.machine.panel.height_and_normal(x, y + 0.03)   # the normal leans 2.9 deg along y0
+    target = ak.pose_from_point_normal((x, y + 0.03, height + 0.004), normal, geometry=gimbal)
+    result = graph.move(mode=MoveTo.Goal.CARTESIAN, tcp_target=matrix_to_pose(target))
+    assert result.success, result.message
+    np.testing.assert_allclose(result.final_state.position[3:], (0.0, math.asin(0.05)), atol=2e-3)
+    graph.wait_for_message('tool_state', lambda m: abs(m.normality_error) < 2.5e-3, 'tool axis along the normal')
+    pose = graph.wait_for_message('tcp_pose', lambda m: True, 'tcp pose', since=time.monotonic())
+    np.testing.assert_allclose(pose_to_matrix(pose.pose)[:3, 2], normal, atol=2.5e-3)   # fpk of the gimbal
+
+
 def test_unguarded_press_without_panel_contact_stops_at_max_clamp_force(graph):
     result = graph.move_joints(acme_z=PRESS_D1_M)
     assert graph.machine.true_clamp_force_n <= 1500.0 + 300.0
@@ -516,11 +531,14 @@ def test_the_shipped_params_file_configures_the_bridge_with_the_documented_defau
     top = {k: v for k, v in params.items() if not isinstance(v, dict)}
     assert BridgeSettings(**top) == BridgeSettings()
     context = rclpy.Context()
-    rclpy.init(context=context, args=['--ros-args', '--params-file', str(CONFIG), '-p', 'sim.real_time_factor:=4.0'])
+    # kinematics.yaml's /** section gives the bridge its kinematic model, as acme-cell does.
+    rclpy.init(context=context, args=['--ros-args', '--params-file', str(CONFIG), '--params-file',
+                                      str(CONFIG.with_name('kinematics.yaml')), '-p', 'sim.real_time_factor:=4.0'])
     bridge = BridgeNode(context=context, namespace=f'{NAMESPACE_PREFIX}_params')
     try:
         assert bridge.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert bridge.backend.config == SimConfig(real_time_factor=4.0)
+        assert bridge.backend.geometry == ak.Geometry(model=ak.load_config(CONFIG.with_name('kinematics.yaml')).geometry.model)
     finally:
         bridge.destroy_node()
         rclpy.shutdown(context=context)

@@ -279,3 +279,9 @@ def test_link_frames_end_at_the_tcp_and_start_on_the_z_axis(geometry):
     np.testing.assert_allclose(frames[-1] @ geometry.tool_transform, ak.fpk(q, geometry))
     np.testing.assert_allclose(frames[0][:3, 3], (0.0, 0.0, q[0] + geometry.d1_offset_m))
     assert ak.link_frames(np.tile(q, (3, 1)), geometry).shape == (3, 5, 4, 4)
+
+
+@MODELS
+def test_tool_axis_is_the_third_column_of_the_rotation(geometry):
+    q = np.array([0.03, 0.01, 0.2, 0.12, -0.07])
+    np.testing.assert_allclose(ak.tool_axis(q[3], q[4], geometry), ak.fpk(q, geometry)[:3, 2], atol=1e-12)

@@ -218,6 +218,9 @@ class ToolSample:
         Time of the measurement, s.
     stale : bool
         True when the backend knows these values are old.
+    normality_error_rad : float
+        Angle between the tool axis and the panel's normal under the nose, rad; NaN where the
+        backend cannot know it (the real machine has no sensor for it; the sim knows its panel).
     """
 
     drill_on: bool
@@ -225,6 +228,7 @@ class ToolSample:
     feed_at_end: bool
     stamp_s: float
     stale: bool = False
+    normality_error_rad: float = math.nan
 
 
 @dataclass(frozen=True)

@@ -113,7 +113,7 @@ class BridgeNode(LifecycleNode):
         self._control = ControlLoop(self.get_logger(), self.context.ok, self._on_backend_dead)
         self._motion = MotionExecutor(self._control, lambda: self._settings, self.context.ok)
         self._state_publishers: StatePublishers | None = None
-        self._commands = CommandInterfaces(self, self._control, self._motion)
+        self._commands = CommandInterfaces(self, self._control, self._motion, lambda: self._settings.geometry)
         self.add_on_set_parameters_callback(lambda parameters: check_parameter_change(self, parameters))
 
     # ================================================================ lifecycle
@@ -122,7 +122,8 @@ class BridgeNode(LifecycleNode):
         try:
             self._settings = read_settings(self)
             limits = ak.JointLimits.from_mapping(prefixed(self, 'limits'))
-            backend = make_backend(self._settings.backend, prefixed(self, self._settings.backend))
+            backend = make_backend(self._settings.backend, prefixed(self, self._settings.backend),
+                                   self._settings.geometry)
             config = InterlockConfig.from_params(prefixed(self, 'interlocks'), limits)
             backend.open()
             lc_rate = backend.read_state().load_cell.sample_rate_hz
@@ -134,7 +135,7 @@ class BridgeNode(LifecycleNode):
         self._control.start(self._state_publishers.loop_period_s, self._state_publishers.publish)
         self.get_logger().info(f'configured: {self._settings.backend} backend open'
                                + (f', sim time x{backend.config.real_time_factor:g}'
-                                  if backend.simulated_clock else ''))
+                                  if backend.simulated_clock else '') + f', kinematic model {self._settings.kinematic_model}')
         return TransitionCallbackReturn.SUCCESS
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:

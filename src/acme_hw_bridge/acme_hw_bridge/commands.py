@@ -35,11 +35,13 @@ class CommandInterfaces:
     node : rclpy.node.Node
     control : ControlLoop
     motion : MotionExecutor
+    geometry : callable
+        Returns the kinematic model in use (Cartesian goals are solved with it).
     """
 
-    def __init__(self, node, control: ControlLoop, motion: MotionExecutor):
+    def __init__(self, node, control: ControlLoop, motion: MotionExecutor, geometry=lambda: ak.Geometry()):
         self._logger = node.get_logger()
-        self._control, self._motion = control, motion
+        self._control, self._motion, self._geometry = control, motion, geometry
         group = ReentrantCallbackGroup()
         self._action_server = ActionServer(
             node, MoveTo, 'move_to', execute_callback=self._execute_move,
@@ -158,7 +160,7 @@ class CommandInterfaces:
         try:
             with c.lock:
                 state = c.require_active()
-                target = _goal_target(goal, state, c.interlocks.config.limits)
+                target = _goal_target(goal, state, c.interlocks.config.limits, self._geometry())
         except (CommandRefusedError, ValueError) as exc:
             return self._finish(goal_handle, result, False, f'move_to refused: {exc}')
         success, message = self._motion.run(target, goal.speed_scale, goal.stop_at_clamp_force,
@@ -198,12 +200,12 @@ class _MoveRequester:
             remaining=remaining, clamp_force=state.load_cell.force_n))
 
 
-def _goal_target(goal, state: MachineState, limits: ak.JointLimits) -> tuple[float, ...]:
+def _goal_target(goal, state: MachineState, limits: ak.JointLimits, geometry: ak.Geometry) -> tuple[float, ...]:
     """The five-joint target of a move_to goal (JOINT: named joints, the others hold; CARTESIAN: IPK)."""
     current = list(state.joints.position)
     if goal.mode == MoveTo.Goal.CARTESIAN:
         try:
-            return tuple(float(v) for v in ak.ipk(pose_to_matrix(goal.tcp_target), limits))
+            return tuple(float(v) for v in ak.ipk(pose_to_matrix(goal.tcp_target), limits, geometry))
         except ak.UnreachablePoseError as exc:
             raise CommandRefusedError(f'tcp_target unreachable: {exc}') from None
     if goal.mode != MoveTo.Goal.JOINT:

@@ -114,7 +114,7 @@ class StatePublishers:
         stamp = to_stamp(joints.stamp_s)
         self._js_pub.publish(joint_vector_to_state(joints.position, stamp, joints.velocity, joints.effort))
         if joints.position != self._tcp_cache[0]:    # at rest the pose need not be computed again
-            self._tcp_cache = (joints.position, matrix_to_pose(ak.fpk(np.asarray(joints.position))))
+            self._tcp_cache = (joints.position, matrix_to_pose(ak.fpk(np.asarray(joints.position), self._settings.geometry)))
         pose = PoseStamped(pose=self._tcp_cache[1])
         pose.header.stamp, pose.header.frame_id = stamp, 'acme_base'
         self._tcp_pub.publish(pose)
@@ -139,5 +139,5 @@ class StatePublishers:
             header=to_header(tool.stamp_s), drill_on=tool.drill_on, drill_feed=tool.feed_m,
             feed_at_end=tool.feed_at_end, nose_pressed=il.nose_pressed(state),
             z_synchronised=state.z_actuators.sync_error_m <= il.config.z_sync_tolerance_m,
-            z_sync_error=state.z_actuators.sync_error_m,
+            z_sync_error=state.z_actuators.sync_error_m, normality_error=tool.normality_error_rad,
             fault='; '.join(str(f) for f in il.active_faults)))

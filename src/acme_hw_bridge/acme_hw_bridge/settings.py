@@ -1,6 +1,7 @@
 """The bridge's parameters: declaration, validation (naming the parameter) and the backend they select.
 
-Groups: the node's own (:class:`BridgeSettings`), ``limits.*`` (``acme_kinematics.JointLimits``),
+Groups: the node's own (:class:`BridgeSettings`, ``kinematic_model`` among them, normally from
+config/kinematics.yaml given as a second params file), ``limits.*`` (``acme_kinematics.JointLimits``),
 ``interlocks.*`` (``interlocks.InterlockConfig``), ``sim.*`` (``sim.SimConfig``) and ``serial.*``
 (``serial.SerialConfig``, from the params file only). Values are read at *configure*; a bad value
 set at any time is refused at once by :func:`check_parameter_change`.
@@ -38,15 +39,25 @@ class BridgeSettings:
     goal_tolerance_m: float = 2e-4
     goal_tolerance_rad: float = 2e-3
     move_timeout_margin_s: float = 5.0
+    #: The kinematic model (config/kinematics.yaml's ``/**`` section): Cartesian goals, tcp_pose, the sim's nose.
+    kinematic_model: str = ak.DEFAULT_MODEL
 
     def __post_init__(self):
         if self.backend not in _BACKENDS:
             raise ValueError(f'backend: expected one of {_BACKENDS}, got {self.backend!r}')
+        if self.kinematic_model not in ak.KINEMATIC_MODELS:
+            raise ValueError(f'{ak.MODEL_PARAMETER}: expected one of {list(ak.KINEMATIC_MODELS)}, '
+                             f'got {self.kinematic_model!r}')
         for name in ('joint_state_rate_hz', 'status_rate_hz', 'diagnostics_period_s', 'max_loop_rate_hz',
                      'clock_rate_hz', 'goal_tolerance_m', 'goal_tolerance_rad', 'move_timeout_margin_s'):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ValueError(f'{name}: expected a finite value > 0, got {value!r}')
+
+    @property
+    def geometry(self) -> ak.Geometry:
+        """Kinematic model with the thesis' lengths."""
+        return ak.Geometry(model=self.kinematic_model)
 
 
 def declare_parameters(node) -> None:
@@ -107,9 +118,9 @@ def check_parameter_change(node, parameters) -> SetParametersResult:
     return SetParametersResult(successful=True)
 
 
-def make_backend(name: str, params: dict) -> Backend:
-    """The ``sim`` or ``serial`` backend built from its parameters (not opened)."""
+def make_backend(name: str, params: dict, geometry: ak.Geometry | None = None) -> Backend:
+    """The ``sim`` or ``serial`` backend built from its parameters (not opened); the sim's nose follows ``geometry``."""
     if name == 'sim':
-        return SimBackend.from_params(params)
+        return SimBackend.from_params(params, geometry)
     from .serial.backend import SerialBackend   # pyserial / dynamixel-sdk only when needed
     return SerialBackend.from_params(params)

@@ -7,10 +7,10 @@ from .config import MODEL_PARAMETER, KinematicsConfig, load_config, parse_config
 from .geometry import (DEFAULT_MODEL, HOME_Q, KINEMATIC_MODELS, LIMIT_NAMES, Geometry, JointLimits, motors_to_xy,
                        xy_to_motors)
 from .kinematics import (Reach, UnreachablePoseError, fpk, fpk_closed_form, ipk, link_frames, ipk_closed_form,
-                         reachability)
+                         reachability, tool_axis)
 from .surface import normality_error, point_normal_reachability, pose_from_point_normal, tcp_transform
 
 __all__ = ['HOME_Q', 'LIMIT_NAMES', 'KINEMATIC_MODELS', 'DEFAULT_MODEL', 'Geometry', 'JointLimits', 'motors_to_xy',
            'xy_to_motors', 'Reach', 'UnreachablePoseError', 'fpk', 'fpk_closed_form', 'link_frames', 'ipk',
-           'ipk_closed_form', 'reachability', 'pose_from_point_normal', 'point_normal_reachability',
+           'ipk_closed_form', 'reachability', 'tool_axis', 'pose_from_point_normal', 'point_normal_reachability',
            'normality_error', 'tcp_transform', 'MODEL_PARAMETER', 'KinematicsConfig', 'load_config', 'parse_config']

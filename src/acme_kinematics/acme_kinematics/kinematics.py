@@ -17,7 +17,7 @@ import numpy as np
 
 from .geometry import Geometry, JointLimits, LIMIT_NAMES, motors_to_xy, xy_to_motors
 
-__all__ = ['fpk', 'link_frames', 'fpk_closed_form', 'ipk', 'ipk_closed_form', 'reachability', 'Reach',
+__all__ = ['fpk', 'link_frames', 'fpk_closed_form', 'tool_axis', 'ipk', 'ipk_closed_form', 'reachability', 'Reach',
            'UnreachablePoseError', 'ORIENTATION_TOLERANCE_RAD', 'RIGIDITY_TOLERANCE']
 
 DEFAULT_GEOMETRY = Geometry()
@@ -122,6 +122,16 @@ def _tilt_pairs(model, r):
     if model == 'gimbal':
         return (r[0][2], r[2][2]), (r[1][2], np.hypot(r[0][2], r[2][2]))
     return (r[0][2], r[2][2]), (-r[1][1], r[1][0])
+
+
+def tool_axis(theta4, theta5, geometry=DEFAULT_GEOMETRY):
+    """Unit tool axis (z of the TCP) in {0} for the tilts, floats or arrays of shape (N,): a 3-tuple.
+
+    Plain floats in, plain floats out (the sim asks at every physics step); the third column of
+    :func:`fpk_closed_form`'s rotation.
+    """
+    rows = _rotation_entries(geometry.model, np.cos(theta4), np.sin(theta4), np.cos(theta5), np.sin(theta5))
+    return tuple(row[2] for row in rows)
 
 
 def fpk_closed_form(q, geometry=DEFAULT_GEOMETRY):

@@ -62,9 +62,10 @@ class GraphProcesses:
 
     def start(self):
         """Start every node (the sequencer may be restarted alone with :meth:`start_sequencer`)."""
-        self._spawn('bridge', 'acme_hw_bridge.bridge_node', 'bridge.yaml',
+        # kinematics.yaml's /** section (kinematic_model) reaches every node that computes kinematics.
+        self._spawn('bridge', 'acme_hw_bridge.bridge_node', ('bridge.yaml', 'kinematics.yaml'),
                     {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)), **self.extra_bridge_params})
-        self._spawn('kinematics', 'acme_kinematics.kinematics_node', 'kinematics.yaml', {})
+        self._spawn('kinematics', 'acme_kinematics.kinematics_node', ('kinematics.yaml',), {})
         self.start_sequencer()
         return self
 
@@ -73,7 +74,7 @@ class GraphProcesses:
         params = dict(self.extra_sequencer_params)
         if self.journal_dir:
             params['journal_dir'] = self.journal_dir
-        self._spawn('sequencer', 'acme_sequencer.sequencer_node', 'sequencer.yaml', params)
+        self._spawn('sequencer', 'acme_sequencer.sequencer_node', ('sequencer.yaml', 'kinematics.yaml'), params)
 
     def kill(self, name):
         """SIGKILL one node (a crash), and reap it."""
@@ -95,11 +96,10 @@ class GraphProcesses:
                 process.wait()
         self.processes.clear()
 
-    def _spawn(self, name, module, config_name, params):
+    def _spawn(self, name, module, config_names, params):
         args = [sys.executable, '-m', module, '--ros-args', '-r', f'__ns:={self.namespace}',
                 '-r', f'/clock:={self.namespace}/clock']
-        config = _config(config_name)
-        if config:
+        for config in filter(None, map(_config, config_names)):
             args += ['--params-file', config]
         for key, value in params.items():
             args += ['-p', f'{key}:={value}']

@@ -14,6 +14,8 @@ import time
 from collections.abc import Mapping
 from typing import Any
 
+import acme_kinematics as ak
+
 from ..backend import (Backend, BackendNotOpenError, FaultInjection, ForceSample, JointGoal,
                        MachineState)
 from .config import SimConfig
@@ -33,12 +35,15 @@ class SimBackend(Backend):
     ----------
     config : SimConfig
         The machine; a fresh machine is built at every :meth:`open`.
+    geometry : acme_kinematics.Geometry, optional
+        The kinematic model (default: Table 4-1): where the nose is and where its tool axis points.
     """
 
     simulated_clock = True
 
-    def __init__(self, config: SimConfig | None = None):
+    def __init__(self, config: SimConfig | None = None, geometry: ak.Geometry | None = None):
         self.config = config if config is not None else SimConfig()
+        self.geometry = geometry or ak.Geometry()
         self._lock = threading.Lock()
         self._machine: SimMachine | None = None
         self._thread: threading.Thread | None = None
@@ -46,16 +51,16 @@ class SimBackend(Backend):
         self._achieved_factor = 0.0
 
     @classmethod
-    def from_params(cls, params: Mapping[str, Any]) -> 'SimBackend':
+    def from_params(cls, params: Mapping[str, Any], geometry: ak.Geometry | None = None) -> 'SimBackend':
         """Build from the bridge's ``sim.*`` parameters (see :meth:`SimConfig.from_params`)."""
-        return cls(SimConfig.from_params(params))
+        return cls(SimConfig.from_params(params), geometry)
 
     # ---------------------------------------------------------------- life cycle
     def open(self) -> None:
         """Build the machine and start the stepping thread."""
         if self.is_open:
             return
-        self._machine = SimMachine(self.config)
+        self._machine = SimMachine(self.config, self.geometry)
         self._stop.clear()
         self._thread = threading.Thread(target=self._run, name='acme-sim', daemon=True)
         self._thread.start()

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field, fields
 from typing import Any
 
 from ..backend import CUP_COUNT, JOINT_COUNT, FaultInjection, FaultKind
+from .panel import PanelSurface, load_point_normal_grid
 
 __all__ = ['SimConfig', 'parse_fault_spec', 'HX711_RATES_HZ']
 
@@ -46,7 +47,22 @@ class SimConfig:
     z_travel_m : tuple of 2 float
         Mechanical travel of d1, m.
     panel_contact_d1_m : float
-        d1 at which the nose meets the panel, m (below it the clamp force builds).
+        d1 at which the nose meets the panel at its apex (anywhere on a plane) with the tilts at
+        zero, m (below it the clamp force builds).
+    panel_shape : str
+        ``plane``, ``cylinder``, ``sphere``, ``saddle`` or ``grid`` (see ``sim.panel``).
+    panel_apex_xy_m : tuple of 2 float
+        Panel origin (apex of a curved shape) in {0}, m (default: the TCP at home).
+    panel_yaw_rad : float
+        Panel frame turned about z0; at 0 a cylinder's axis runs along x0, so its normals lean along y0.
+    panel_radius_m, panel_second_radius_m : float
+        Cylinder or sphere radius, or the saddle's convex radius (along its x axis); the saddle's
+        concave radius (along its y axis), m.
+    panel_grid_file : str
+        ``grid`` shape: CSV ``x_m,y_m,z_m,nx,ny,nz`` of points and normals in the panel frame.
+    nose_radius_m : float
+        Radius of the nose's flat face, m (thesis 3.3: 30 mm diameter); pressed at a tilt, its rim
+        bears first.
     contact_stiffness_n_per_m : float
         Stiffness between nose and panel in the normal direction, N/m.
     actuator_force_limit_n : float
@@ -96,6 +112,13 @@ class SimConfig:
     tilt_accel_rad_s2: float = 3.0
     z_travel_m: tuple[float, float] = (0.0, 0.076)
     panel_contact_d1_m: float = 0.030
+    panel_shape: str = 'plane'
+    panel_apex_xy_m: tuple[float, float] = (0.2944, 0.28547)
+    panel_yaw_rad: float = 0.0
+    panel_radius_m: float = 1.0
+    panel_second_radius_m: float = 1.0
+    panel_grid_file: str = ''
+    nose_radius_m: float = 0.015
     contact_stiffness_n_per_m: float = 2.77e6
     actuator_force_limit_n: float = 2000.0
     load_cell_rate_hz: float = 80.0
@@ -130,6 +153,13 @@ class SimConfig:
         for name in non_negative:
             _check_finite(name, getattr(self, name), minimum=0.0, strict=False)
         _check_finite('panel_contact_d1_m', self.panel_contact_d1_m, minimum=-math.inf, strict=False)
+        _check_finite('panel_yaw_rad', self.panel_yaw_rad, minimum=-math.inf, strict=False)
+        _check_finite('nose_radius_m', self.nose_radius_m, minimum=0.0, strict=True)
+        if len(self.panel_apex_xy_m) != 2:
+            raise ValueError(f'panel_apex_xy_m: expected 2 values (x, y), got {len(self.panel_apex_xy_m)}')
+        for i, value in enumerate(self.panel_apex_xy_m):
+            _check_finite(f'panel_apex_xy_m[{i}]', value, minimum=-math.inf, strict=False)
+        self.panel_surface(0.0)  # shape, radii and grid file checked now, at configure
         if self.step_s > 0.01:
             raise ValueError(f'step_s: expected <= 0.01 s (load cell, 100 Hz states), got {self.step_s}')
         if not 0.006 - 1e-12 <= self.z_speed_m_s <= 0.010 + 1e-12:
@@ -152,6 +182,21 @@ class SimConfig:
             raise ValueError(f'initial_q[0]: expected d1 within z_travel_m {self.z_travel_m}, '
                              f'got {self.initial_q[0]}')
 
+    def panel_surface(self, apex_z_m: float) -> PanelSurface:
+        """The configured panel with its apex at height ``apex_z_m`` in {0} (ValueError naming the parameter)."""
+        grid = (None, None)
+        if self.panel_shape == 'grid':
+            if not self.panel_grid_file:
+                raise ValueError('panel_grid_file: the grid panel needs a CSV of points and normals')
+            try:
+                grid = load_point_normal_grid(self.panel_grid_file)
+            except OSError as exc:
+                raise ValueError(f'panel_grid_file: {exc}') from None
+            except ValueError as exc:
+                raise ValueError(f'panel_grid_file: {exc}') from None
+        return PanelSurface(self.panel_shape, tuple(self.panel_apex_xy_m), apex_z_m, self.panel_yaw_rad,
+                            self.panel_radius_m, self.panel_second_radius_m, *grid)
+
     @classmethod
     def from_params(cls, params: Mapping[str, Any]) -> 'SimConfig':
         """Build from plain parameter values (``sim.*`` parameters of the bridge, prefix removed).
@@ -172,6 +217,8 @@ class SimConfig:
                 values[name] = tuple(parse_fault_spec(spec) for spec in value if spec)
             elif name == 'seed':
                 values[name] = int(value)
+            elif name in ('panel_shape', 'panel_grid_file'):
+                values[name] = str(value)
             elif isinstance(value, Sequence) and not isinstance(value, str):
                 values[name] = tuple(float(v) for v in value)
             else:

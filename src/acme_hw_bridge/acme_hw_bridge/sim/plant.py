@@ -7,10 +7,14 @@ Model
 -----
 - Servos (CoreXY motors A, B, tilts B, A) and the four Z actuators follow time-optimal
   trapezoidal profiles within their speed and acceleration limits.
-- The nose meets the panel at ``panel_contact_d1_m``; below it the clamp force is
-  ``k (d1_contact - d1)`` (quasi-static: the structure's first mode, ~130 Hz, is far above the
-  actuators' bandwidth). The actuators slow down with load, ``v = v_cmd (1 - F / F_stall)``, so the
-  force approaches the stall force ``actuator_force_limit_n`` and never exceeds it.
+- The panel is a surface (plane, cylinder, sphere, saddle or a point-normal grid, ``sim.panel``)
+  placed in {0}; the nose (the TCP of the kinematic model, its tool axis included) meets it where
+  it really is, and the clamp force is the contact of a flat nose pressed at the tilt error between
+  tool axis and surface normal (``sim.panel.nose_contact``): ``k (d1_contact - d1)`` for a square
+  nose on a plane (quasi-static: the structure's first mode, ~130 Hz, is far above the actuators'
+  bandwidth). The tilt error is published with the tool state. The actuators slow down with load,
+  ``v = v_cmd (1 - F / F_stall)``, so the force approaches the stall force
+  ``actuator_force_limit_n`` and never exceeds it.
 - Load cell: one conversion every 1 / ``load_cell_rate_hz`` (10 or 80 Hz), value = clamp force +
   drilling thrust (bit in the material) + spindle tone (drill running) + Gaussian noise.
 - Vacuum per cup: first-order pump-down towards ``vacuum_max_pa`` lowered by the cup's leak
@@ -30,11 +34,14 @@ from dataclasses import replace
 
 import numpy as np
 
+import acme_kinematics as ak
+
 from ..backend import (CUP_NAMES, JOINT_COUNT, BackendError, Fault, FaultCode, FaultInjection,
                        FaultKind, ForceSample, JointGoal, JointSample, MachineState, Subsystem,
                        ToolSample, VacuumSample, ZActuatorSample)
 from .axes import advance_axes, stop_distance
 from .config import SimConfig
+from .panel import Contact, nose_contact
 
 __all__ = ['SimMachine', 'SERVO_JOINT_NAMES', 'DEFAULT_FAULT_MAGNITUDES']
 
@@ -57,11 +64,17 @@ class SimMachine:
     ----------
     config : SimConfig
         Physical parameters; ``config.faults`` are scheduled at construction.
+    geometry : acme_kinematics.Geometry
+        The kinematic model placing the nose and its tool axis (default: Table 4-1).
     """
 
-    def __init__(self, config: SimConfig):
+    def __init__(self, config: SimConfig, geometry: ak.Geometry = ak.Geometry()):
         self.config = config
+        self.geometry = geometry
         c = config
+        self._tcp_offset = tuple(map(float, geometry.tcp_offset_m))
+        self.panel = c.panel_surface(c.panel_contact_d1_m + self._tcp_offset[2])
+        self._contact_cache: tuple[tuple[float, ...], Contact] | None = None
         self._rng = np.random.default_rng(c.seed)
         self._t = c.start_time_s
         q = np.asarray(c.initial_q, dtype=float)
@@ -206,9 +219,24 @@ class SimMachine:
 
     @property
     def true_clamp_force_n(self) -> float:
-        """Force between nose and panel, N (ground truth, no sensor)."""
-        d1 = float(np.mean(self._z_pos))
-        return self.config.contact_stiffness_n_per_m * max(0.0, self.config.panel_contact_d1_m - d1)
+        """Force between nose and panel along the tool axis, N (ground truth, no sensor)."""
+        return self.contact().axial_force_n
+
+    def contact(self) -> Contact:
+        """The nose against the panel now (ground truth); no contact and a NaN tilt error off the panel."""
+        q = (float(np.mean(self._z_pos)), *map(float, self._servo_pos))
+        if self._contact_cache is None or self._contact_cache[0] != q:
+            d1, la, lb, theta4, theta5 = q
+            x, y = ak.motors_to_xy(la, lb)
+            tcp = (x + self._tcp_offset[0], y + self._tcp_offset[1], d1 + self._tcp_offset[2])
+            axis = tuple(map(float, ak.tool_axis(theta4, theta5, self.geometry)))
+            try:
+                contact = nose_contact(self.panel, tcp, axis, self.config.contact_stiffness_n_per_m,
+                                       self.config.nose_radius_m)
+            except ValueError:  # beyond the edge of a cylinder or sphere: nothing under the nose
+                contact = Contact(0.0, 0.0, math.nan, -math.inf)
+            self._contact_cache = (q, contact)
+        return self._contact_cache[1]
 
     # ------------------------------------------------------------------ internals
     def _snapshot(self) -> MachineState:
@@ -224,7 +252,8 @@ class SimMachine:
         noise = self._rng.normal(0.0, self.config.vacuum_noise_pa, 4)
         vacuum = VacuumSample(tuple(float(v) for v in np.maximum(self._vacuum + noise, 0.0)),
                               self._valve_open, t)
-        tool = ToolSample(self._drill_on, self._feed, self._feed >= self.config.drill_stroke_m - 1e-6, t)
+        tool = ToolSample(self._drill_on, self._feed, self._feed >= self.config.drill_stroke_m - 1e-6, t,
+                          normality_error_rad=self.contact().tilt_error_rad)
         return MachineState(t, joints, z, self._lc_latest, vacuum, tool, tuple(self._hw_faults.values()))
 
     def _refuse_when_silent(self, what: str) -> None:
