@@ -11,3 +11,5 @@ builtin_interfaces/Time start   # start of the hole (positioning)
 builtin_interfaces/Time end
 float64 peak_clamp_force        # N
 float64 drill_time              # s, solenoid-on time
+float64 normality_error         # rad, tool axis vs the surface normal at the drill: the bridge's (the sim knows its
+                                # panel) at drill-on, else the planned one (a CAD normal); NaN unknown

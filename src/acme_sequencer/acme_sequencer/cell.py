@@ -7,10 +7,16 @@ the sequencer; then plays the cell in this process: a simulated cobot/PLC that a
 client sends the job and shows its progress. Prints the per-hole table and the cycle-time summary,
 writes the run report, stops the graph (Ctrl-C cancels the job safely first).
 
+Curved panels: ``acme-cell --panel cylinder`` (a fuselage barrel) or ``--panel saddle`` (doubly
+curved) gives the sim that surface and drills the matching CAD sample (points and normals);
+``--kinematic-model gimbal`` switches every node to the gimbal model, which follows the saddle's
+normals that Table 4-1's chain cannot (those holes are skipped, and the report says why).
+
 Two graphs side by side: ``acme-cell --namespace /acme2`` (same domain, separate names and clocks) or
 ``--domain 7`` (another ROS domain). This is what ``make demo`` runs.
 """
 import argparse
+import math
 import os
 import signal
 import subprocess
@@ -19,6 +25,8 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+
+import acme_kinematics as ak
 
 __all__ = ['main', 'GraphProcesses', 'CellSimulator']
 
@@ -50,7 +58,7 @@ class GraphProcesses:
     """
 
     def __init__(self, namespace='/acme', speed=1.0, journal_dir=None, extra_sequencer_params=None,
-                 extra_bridge_params=None, env=None, log_dir=None):
+                 extra_bridge_params=None, env=None, log_dir=None, kinematic_model=None):
         self.namespace = '/' + namespace.strip('/')
         self.speed = speed
         self.journal_dir = journal_dir
@@ -58,6 +66,8 @@ class GraphProcesses:
         self.extra_bridge_params = dict(extra_bridge_params or {})
         self.env = dict(os.environ if env is None else env)
         self.log_dir = log_dir
+        # One switch for the whole graph; None keeps config/kinematics.yaml's.
+        self.common_params = {ak.MODEL_PARAMETER: kinematic_model} if kinematic_model else {}
         self.processes = {}
 
     def start(self):
@@ -101,7 +111,7 @@ class GraphProcesses:
                 '-r', f'/clock:={self.namespace}/clock']
         for config in filter(None, map(_config, config_names)):
             args += ['--params-file', config]
-        for key, value in params.items():
+        for key, value in {**self.common_params, **params}.items():
             args += ['-p', f'{key}:={value}']
         if name != 'bridge':
             args += ['-p', 'use_sim_time:=true']
@@ -160,6 +170,12 @@ def _parse_args(argv):
     parser.add_argument('--domain', type=int, help='ROS_DOMAIN_ID for the whole graph (default: inherited)')
     parser.add_argument('--speed', type=float, default=7.0, help='sim real-time factor (default 7: about a minute)')
     parser.add_argument('--poses', type=Path, help='poses file (default: the shipped 5 x 10 sample grid)')
+    parser.add_argument('--panel', choices=sorted(CURVED_PANELS) + ['plane'], default='plane',
+                        help='the sim\'s panel: plane (the 5 x 10 grid), cylinder (a fuselage barrel of 1 m radius, '
+                             'samples/barrel_panel.csv) or saddle (doubly curved, samples/saddle_panel.csv), the '
+                             'curved ones drilled from CAD points and normals; holes a model cannot reach are skipped')
+    parser.add_argument('--kinematic-model', choices=ak.KINEMATIC_MODELS,
+                        help='kinematic model of every node (default: config/kinematics.yaml kinematic_model)')
     parser.add_argument('--holes', type=int, help='drill only the first N holes of the file')
     parser.add_argument('--journal-dir', help='journal directory (default: a fresh temporary one)')
     parser.add_argument('--report-dir', type=Path, default=Path('runs'), help='run report directory (default runs/)')
@@ -168,13 +184,22 @@ def _parse_args(argv):
     return parser.parse_args(argv)
 
 
-def _sample_poses():
+#: --panel: the CAD program, its placement and the sim's panel (the surface the program was made on).
+CURVED_PANELS = {
+    'cylinder': ('barrel_panel.csv', 'barrel_placement.yaml',
+                 {'sim.panel_shape': 'cylinder', 'sim.panel_radius_m': 1.0, 'sim.panel_yaw_rad': math.pi / 2}),
+    'saddle': ('saddle_panel.csv', 'saddle_placement.yaml',
+               {'sim.panel_shape': 'saddle', 'sim.panel_radius_m': 0.5, 'sim.panel_second_radius_m': 0.5}),
+}
+
+
+def _sample(name):
     here = Path(__file__).resolve()
-    for candidate in (Path('samples/grid_5x10.txt'), here.parents[3] / 'samples' / 'grid_5x10.txt',
-                      Path(sys.prefix) / 'share' / 'acme_sequencer' / 'samples' / 'grid_5x10.txt'):
+    for candidate in (Path('samples') / name, here.parents[3] / 'samples' / name,
+                      Path(sys.prefix) / 'share' / 'acme_sequencer' / 'samples' / name):
         if candidate.is_file():
             return candidate
-    raise FileNotFoundError('samples/grid_5x10.txt not found; pass --poses')
+    raise FileNotFoundError(f'samples/{name} not found; pass --poses')
 
 
 def main(argv=None):
@@ -190,30 +215,45 @@ def main(argv=None):
     from .drill_cli import DrillClient, default_job_id, finish_run, run_with_progress
     from .poses import PosesFileError, load_poses
 
+    from .cad import load_cad_holes, load_placement
+    from .validation import JobRequest, MachineLimits
+
+    configured = MachineLimits.from_config()
+    geometry = ak.Geometry(model=args.kinematic_model) if args.kinematic_model else configured.geometry
+    bridge_params, request = {}, JobRequest()
     try:
-        poses_path = args.poses or _sample_poses()
-        holes = load_poses(poses_path)[:args.holes]
+        if args.panel == 'plane':
+            poses_path = args.poses or _sample('grid_5x10.txt')
+            holes = load_poses(poses_path)[:args.holes]
+        else:
+            program, placement, bridge_params = CURVED_PANELS[args.panel]
+            poses_path = args.poses or _sample(program)
+            holes = load_cad_holes(poses_path, load_placement(_sample(placement)), geometry, configured.joints)
+            holes = holes[:args.holes]
+            request = JobRequest(skip_unreachable=True)   # the report names what this model cannot reach
     except (PosesFileError, FileNotFoundError) as error:
         print(f'acme-cell: {error}', file=sys.stderr)
         return 2
     journal_dir = args.journal_dir or tempfile.mkdtemp(prefix='acme-journal-')
     log_dir = args.log_dir or tempfile.mkdtemp(prefix='acme-cell-logs-')
-    graph = GraphProcesses(args.namespace, args.speed, journal_dir, log_dir=log_dir)
+    graph = GraphProcesses(args.namespace, args.speed, journal_dir, extra_bridge_params=bridge_params,
+                           log_dir=log_dir, kinematic_model=args.kinematic_model)
     print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics and sequencer in {graph.namespace} '
           f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in {log_dir}')
     graph.start()
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    client = DrillClient(graph.namespace, node_name='cell')
+    client = DrillClient(graph.namespace, node_name='cell', geometry=geometry)
     try:
         from tqdm import tqdm
         cell = CellSimulator(client, release=False, log=tqdm.write)
         if not client.wait_for_sequencer(30.0):
             print(f'acme-cell: the sequencer did not come up; see {log_dir}', file=sys.stderr)
             return 3
-        print(f'acme-cell: drilling {len(holes)} holes of {poses_path}')
+        print(f'acme-cell: drilling {len(holes)} holes of {poses_path} on a {args.panel} panel, kinematic model '
+              f'{geometry.model}')
         started = time.monotonic()
         run = run_with_progress(client, holes, default_job_id(poses_path), prompt_operator=False,
-                                progress=not args.no_progress)
+                                progress=not args.no_progress, request=request)
         if run is None:
             return 130
         code = finish_run(client, run, args.report_dir)

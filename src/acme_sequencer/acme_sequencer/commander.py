@@ -143,13 +143,15 @@ class AcmeCommander:
             How long to wait for the goal's acceptance (wall s).
         """
         from acme_msgs_py.action import DrillSequence
-        from acme_msgs_py.conversions import matrix_to_pose
-        from acme_msgs_py.msg import Hole
+
+        from .poses import hole_message
+        from .validation import MachineLimits
 
         goal = DrillSequence.Goal(job_id=str(job_id), skip_unreachable=bool(skip_unreachable),
                                   placement_confirmed=bool(placement_confirmed),
                                   clamp_force_threshold=float(clamp_force_threshold_n), drill_time=float(drill_time_s))
-        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform())) for h in holes]
+        geometry = MachineLimits.from_config().geometry   # the tilts as the configured kinematic model reads them
+        goal.holes = [hole_message(h, geometry) for h in holes]
         with self._lock:
             if self._handle is not None and not self._job_finished():
                 raise RuntimeError('a job is still running: wait for is_task_complete() or cancel_task() first')

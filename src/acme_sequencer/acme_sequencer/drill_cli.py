@@ -1,10 +1,14 @@
 """`acme-drill --poses FILE`: send a drilling job to the sequencer, show its progress, report it.
 
+``--poses`` is a poses file (mm/deg), or with ``--placement PLACEMENT.yaml`` a CAD hole list (points
+and normals in the part's frame, :mod:`acme_sequencer.cad`) turned into poses by the kinematic model.
+
 (The same program is ``ros2 run acme_sequencer drill --poses FILE`` on a ROS install.)
 
 - ``--dry-run`` validates the file, checks every pose against the joint limits with the kinematics
   core, reads the journal of the job (read-only) and prints the planned order and the estimated cycle
-  time: no graph needed, nothing moves.
+  time: no graph needed, nothing moves. For a CAD hole list it also prints the planned normality
+  error per hole and which holes each kinematic model can reach.
 - Otherwise the job goes to ``<namespace>/drill_sequence``; a progress bar shows the hole, phase and
   clamp force; the operator is asked to confirm placement (``--yes``: the goal says placement is
   already confirmed, e.g. by the cell); Ctrl-C cancels safely (drill off, Z retracted, the hole
@@ -22,15 +26,18 @@ import signal
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import acme_kinematics as ak
+
+from .cad import load_cad_holes, load_placement
 from .journal import HoleJournal, JournalError, job_id_from_text
-from .poses import PosesFileError, format_number, load_poses
+from .poses import PosesFileError, format_number, hole_message, load_poses
 from .report import HoleRow, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
 from .sequence import HOLE_PHASES_IN_ORDER, Outcome
 from .settings import RETRACT_MODES, SequencerSettings, load_settings
-from .validation import JobRequest, JobValidationError, MachineLimits, validate_job
+from .validation import JobRequest, JobValidationError, MachineLimits, planned_normality_error, validate_job
 
 __all__ = ['main', 'DrillClient', 'JobRun', 'default_job_id', 'dry_run']
 
@@ -61,7 +68,7 @@ class JobRun:
         """HoleRow per hole of the result (goal order)."""
         if self.result is None:
             return []
-        return [HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time)
+        return [HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time, h.normality_error)
                 for h in self.result.holes]
 
     def exit_code(self):
@@ -83,9 +90,11 @@ class DrillClient:
     namespace : str
         The ACME graph's namespace.
     node_name : str
+    geometry : acme_kinematics.Geometry, optional
+        The graph's kinematic model (default: the configured one), with which the holes' tilts become poses.
     """
 
-    def __init__(self, namespace='/acme', node_name=None, context=None):
+    def __init__(self, namespace='/acme', node_name=None, context=None, geometry=None):
         import rclpy
         from rclpy.executors import MultiThreadedExecutor
         from rclpy.node import Node
@@ -97,6 +106,8 @@ class DrillClient:
 
         from .action_client import LockedActionClient
         from acme_msgs_py.graph import graph_ros_args
+
+        self.geometry = geometry
 
         self.namespace = '/' + namespace.strip('/')
         self._rclpy = rclpy
@@ -169,8 +180,6 @@ class DrillClient:
         JobRun
         """
         from acme_msgs_py.action import DrillSequence
-        from acme_msgs_py.conversions import matrix_to_pose
-        from acme_msgs_py.msg import Hole
 
         request = request or JobRequest(**request_values)
         goal = DrillSequence.Goal(job_id=job_id, skip_unreachable=request.skip_unreachable,
@@ -178,7 +187,9 @@ class DrillClient:
                                   clamp_force_threshold=float(request.clamp_force_threshold_n),
                                   drill_time=float(request.drill_time_s), retract=request.retract,
                                   allow_large=request.allow_large)
-        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform()), source=h.source) for h in holes]
+        # The tilts as the graph's kinematic model reads them (the configured one unless given).
+        geometry = self.geometry or MachineLimits.from_config().geometry
+        goal.holes = [hole_message(h, geometry) for h in holes]
         run = JobRun(job_id)
         self._abandon.clear()
         with self._lock:
@@ -271,14 +282,19 @@ def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None
     for index in sorted(plan.preset):
         result = plan.preset[index]
         print(f'  {result.outcome.name:<11} {result.hole_id}: {result.reason}', file=out)
+    with_normals = any(hole.normal is not None for hole in holes)
+    # The planned normality error: tool axis of the pose against the CAD normal (a CAD hole list only).
+    normality = f' {"normal deg":>10}' if with_normals else ''
     print(f'\n{"step":>4}  {"hole":<12} {"X mm":>8} {"Y mm":>8} {"Z mm":>8} {"A deg":>6} {"B deg":>6} '
-          f'{"est. s":>7}', file=out)
+          f'{"est. s":>7}{normality}', file=out)
     for step, (index, seconds) in enumerate(zip(plan.order, estimate.per_hole_s), 1):
         x, y, z, a, b = plan.holes[index].pose_m_rad
         mm = [format_number(v * 1e3) for v in (x, y, z)]
         deg = [format_number(math.degrees(v)) for v in (a, b)]
+        if with_normals:
+            normality = f' {math.degrees(planned_normality_error(holes[index], limits.geometry)):10.3f}'
         print(f'{step:>4}  {holes[index].hole_id:<12} {mm[0]:>8} {mm[1]:>8} {mm[2]:>8} {deg[0]:>6} {deg[1]:>6} '
-              f'{seconds:7.2f}', file=out)
+              f'{seconds:7.2f}{normality}', file=out)
     if plan.order:
         per_hole = estimate.per_hole_s.mean()
         phases = ', '.join(f'{phase.value} {seconds:.2f} s' for phase, seconds in estimate.mean_by_phase_s().items())
@@ -288,11 +304,36 @@ def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None
     return EXIT_OK
 
 
+def print_model_reach(path, placement, settings, request, out=None):
+    """Which holes of a CAD hole list each kinematic model can drill (the dry run's comparison)."""
+    out = out or sys.stdout
+    configured = MachineLimits.from_config()
+    print('\nreach by kinematic model (config/kinematics.yaml kinematic_model chooses; '
+          f'configured: {configured.geometry.model}):', file=out)
+    for model in ak.KINEMATIC_MODELS:
+        limits = MachineLimits(configured.joints, ak.Geometry(model=model), configured.bridge)
+        holes = load_cad_holes(path, placement, limits.geometry, limits.joints)
+        try:
+            plan = validate_job(holes, replace(request, skip_unreachable=True), settings, limits).plan
+        except JobValidationError as error:
+            print(f'  {model:<17} refused: {error}', file=out)
+            continue
+        refused = [holes[i].hole_id for i in sorted(plan.preset)]
+        errors = [planned_normality_error(holes[i], limits.geometry) for i in plan.order]
+        worst = f', worst planned normality error {math.degrees(max(errors)):.3f} deg' if errors else ''
+        print(f'  {model:<17} reaches {len(plan.order)} of {len(holes)} holes{worst}'
+              + (f'; cannot drill {", ".join(refused)}' if refused else ''), file=out)
+
+
 def _parse_args(argv):
     parser = argparse.ArgumentParser(prog='acme-drill', description=__doc__.split('\n\n')[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--poses', required=True, type=Path,
-                        help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV)')
+                        help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV); with --placement a CAD hole '
+                             'list (CSV [id,] x_mm,y_mm,z_mm,nx,ny,nz in the part frame)')
+    parser.add_argument('--placement', type=Path,
+                        help='placement of the part on ACME (YAML: translation_mm + rotation_rpy_deg, or three '
+                             'reference_points): --poses is then a CAD hole list')
     parser.add_argument('--job-id', help='journal key (default: file stem + content hash; the same id resumes)')
     parser.add_argument('--namespace', default='/acme', help='the ACME graph namespace (default /acme)')
     parser.add_argument('--yes', action='store_true', help='placement already confirmed (no operator prompt)')
@@ -330,7 +371,11 @@ def main(argv=None):
     """Entry point of ``acme-drill``."""
     args = _parse_args(sys.argv[1:] if argv is None else argv)
     try:
-        holes = load_poses(args.poses)
+        if args.placement:
+            limits = MachineLimits.from_config()
+            holes = load_cad_holes(args.poses, load_placement(args.placement), limits.geometry, limits.joints)
+        else:
+            holes = load_poses(args.poses)
         settings = _settings(args.settings)
         job_id = args.job_id or default_job_id(args.poses)
     except (PosesFileError, ValueError) as error:
@@ -338,7 +383,10 @@ def main(argv=None):
         return EXIT_INPUT
     request = JobRequest(args.clamp_force, args.drill_time, args.retract, args.skip_unreachable, args.allow_large)
     if args.dry_run:
-        return dry_run(holes, settings, job_id, request)
+        status = dry_run(holes, settings, job_id, request)
+        if args.placement:
+            print_model_reach(args.poses, load_placement(args.placement), settings, request)
+        return status
     return _run_live(args, holes, job_id, request)
 
 

@@ -34,7 +34,7 @@ import numpy as np
 
 import acme_kinematics as ak
 
-__all__ = ['HolePose', 'PosesFileError', 'WorkspaceBox', 'format_number', 'load_poses', 'parse_poses',
+__all__ = ['HolePose', 'hole_message', 'PosesFileError', 'WorkspaceBox', 'format_number', 'load_poses', 'parse_poses',
            'program_hash', 'write_poses_text']
 
 MM_TO_M = 1e-3
@@ -61,7 +61,8 @@ class PosesFileError(ValueError):
 class HolePose:
     """One hole: id, TCP position in {0} (m, nose on the panel) and the two tilts (rad).
 
-    ``source`` is ``file:line`` for messages.
+    ``source`` is ``file:line`` for messages; ``normal`` the unit surface normal in {0} where the
+    program gives one (CAD hole lists, :mod:`acme_sequencer.cad`), else None.
     """
 
     hole_id: str
@@ -69,10 +70,22 @@ class HolePose:
     tilt_a_rad: float
     tilt_b_rad: float
     source: str = ''
+    normal: tuple = None
 
-    def transform(self):
-        """TCP pose as a (4, 4) homogeneous matrix in m."""
-        return ak.tcp_transform(np.asarray(self.position_m), self.tilt_a_rad, self.tilt_b_rad)
+    def transform(self, geometry=ak.Geometry()):
+        """TCP pose as a (4, 4) homogeneous matrix in m (the tilts as the kinematic model ``geometry`` reads them)."""
+        return ak.tcp_transform(np.asarray(self.position_m), self.tilt_a_rad, self.tilt_b_rad, geometry)
+
+
+def hole_message(hole, geometry):
+    """The ``acme_msgs_py/Hole`` of a HolePose, its pose through the kinematic model ``geometry``."""
+    from acme_msgs_py.conversions import matrix_to_pose
+    from acme_msgs_py.msg import Hole
+
+    message = Hole(id=hole.hole_id, pose=matrix_to_pose(hole.transform(geometry)), source=hole.source)
+    if hole.normal is not None:
+        message.normal.x, message.normal.y, message.normal.z = (float(v) for v in hole.normal)
+    return message
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,14 @@ class HoleRow:
     reason: str
     peak_clamp_force_n: float
     drill_time_s: float
+    #: rad, tool axis vs the surface normal at the drill (NaN: unknown); beyond the tolerance: flagged
+    normality_error_rad: float = math.nan
+
+    @property
+    def normality_flag(self):
+        """'' within the thesis' +-0.5 deg (or unknown), else OUT OF TOLERANCE."""
+        from .validation import NORMALITY_TOLERANCE_RAD
+        return 'OUT OF TOLERANCE' if self.normality_error_rad > NORMALITY_TOLERANCE_RAD else ''
 
 
 def phase_breakdown(events, end_s=None):
@@ -62,12 +70,15 @@ def mean_hole_cycle_s(breakdown):
 
 def format_hole_table(rows):
     """A fixed-width text table of the holes (goal order)."""
-    header = f'{"#":>4}  {"hole":<12} {"outcome":<11} {"peak N":>7} {"drill s":>7}  reason'
+    header = f'{"#":>4}  {"hole":<12} {"outcome":<11} {"peak N":>7} {"drill s":>7} {"normal deg":>10}  reason'
     lines = [header, '-' * len(header)]
     for row in rows:
         force = f'{row.peak_clamp_force_n:7.0f}' if _finite_positive(row.peak_clamp_force_n) else f'{"-":>7}'
         drill = f'{row.drill_time_s:7.2f}' if _finite_positive(row.drill_time_s) else f'{"-":>7}'
-        lines.append(f'{row.index:>4}  {row.hole_id:<12} {row.outcome.name:<11} {force} {drill}  {row.reason}')
+        error = row.normality_error_rad
+        normal = f'{math.degrees(error):10.3f}' if math.isfinite(error) else f'{"-":>10}'
+        reason = '; '.join(filter(None, (row.normality_flag and f'normality {row.normality_flag} (+-0.5 deg)', row.reason)))
+        lines.append(f'{row.index:>4}  {row.hole_id:<12} {row.outcome.name:<11} {force} {drill} {normal}  {reason}')
     return '\n'.join(lines)
 
 
@@ -78,10 +89,12 @@ def write_report(directory, stem, rows, events, trace):
     holes_path = directory / f'{stem}-holes.csv'
     with open(holes_path, 'w', newline='') as out:
         writer = csv.writer(out)
-        writer.writerow(['index', 'hole_id', 'outcome', 'peak_clamp_force_n', 'drill_time_s', 'reason'])
+        writer.writerow(['index', 'hole_id', 'outcome', 'peak_clamp_force_n', 'drill_time_s', 'normality_error_deg',
+                         'normality_flag', 'reason'])
         for row in rows:
             writer.writerow([row.index, row.hole_id, row.outcome.name, _csv_float(row.peak_clamp_force_n),
-                             _csv_float(row.drill_time_s), row.reason])
+                             _csv_float(row.drill_time_s), _csv_float(math.degrees(row.normality_error_rad)),
+                             row.normality_flag, row.reason])
     trace_path = directory / f'{stem}-trace.csv'
     phases = _phase_at(events, [t for t, _ in trace])
     with open(trace_path, 'w', newline='') as out:

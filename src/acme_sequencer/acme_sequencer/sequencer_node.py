@@ -40,7 +40,7 @@ from .planning import retract_d1_m
 from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings
-from .validation import JobRequest, MachineLimits, check_request, validate_job
+from .validation import JobRequest, MachineLimits, check_request, planned_normality_error, validate_job
 
 __all__ = ['SequencerNode', 'main']
 
@@ -93,6 +93,7 @@ class SequencerNode(Node):
         self._goal_lock = threading.Lock()
         self._active_job = None
         self._sequence = None
+        self._normality_rad = {}   # hole index -> normality error (rad) of the running job
         self._placement = threading.Event()
         self._move_handle = None
         #: Figures of the last job: wall time spent outside plant waits, per hole (s), for the benchmark.
@@ -221,6 +222,8 @@ class SequencerNode(Node):
         self._sequence = sequence
         self._placement.clear()
         job = _Job(goal_handle, goal.job_id, plan, sequence, process, self._now_s())
+        # Normality error per hole: planned (a CAD normal) until the bridge reports it at drill-on.
+        self._normality_rad = {i: planned_normality_error(h, self.limits.geometry) for i, h in enumerate(validated.holes)}
         self.get_logger().info(
             f'job {goal.job_id!r}: {len(plan.order)} holes to drill, {len(plan.preset)} decided before motion, '
             f'estimated {plan.estimate.total_s:.1f} s of drilling')
@@ -270,7 +273,7 @@ class SequencerNode(Node):
         q = np.array([_joint_vector_or_nan(js) for js in response.joint_states]).reshape(-1, 5)
         # Tilts of each pose as the joints reach them (A = theta5 roll, B = theta4 pitch).
         holes = [HolePose(hole.id, (hole.pose.position.x, hole.pose.position.y, hole.pose.position.z),
-                          float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source)
+                          float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source, _normal_or_none(hole.normal))
                  for i, hole in enumerate(goal.holes)]
         validated = validate_job(holes, request, self.settings, self.limits, journal.resume_decisions,
                                  reach=lambda _: (q, response.reachability))
@@ -398,6 +401,9 @@ class SequencerNode(Node):
         if not reply.success:
             raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}')
         on_s = self._now_s()  # after the answer: the solenoid is on for at least the drill time
+        tool = self._plant.tool
+        if tool is not None and math.isfinite(tool.normality_error) and job.sequence.current is not None:
+            self._normality_rad[job.sequence.current.index] = tool.normality_error
         try:
             if self.settings.drill_end == 'time':
                 self._wait(lambda: False, job.drill_time_s, 'drilling', job, timeout_event=None)
@@ -656,6 +662,7 @@ class SequencerNode(Node):
                 getattr(msg, field).nanosec = int((value - int(value)) * 1e9)
         msg.peak_clamp_force = result.peak_clamp_force_n if math.isfinite(result.peak_clamp_force_n) else 0.0
         msg.drill_time = result.drill_time_s if math.isfinite(result.drill_time_s) else 0.0
+        msg.normality_error = float(self._normality_rad.get(result.index, math.nan))
         return msg
 
     def _publish_handshake(self, state, job_id, detail):
@@ -671,6 +678,12 @@ class SequencerNode(Node):
                                'overhead_wall_s': wall - self._waiting_wall_s}
         self.get_logger().info(f'job wall time {wall:.2f} s, of which {wall - self._waiting_wall_s:.3f} s not '
                                f'waiting for the plant')
+
+
+def _normal_or_none(vector):
+    """A Hole's surface normal as a tuple, None when the program gives none (all zero)."""
+    normal = (vector.x, vector.y, vector.z)
+    return normal if any(normal) else None
 
 
 def _joint_vector_or_nan(joint_state):

@@ -16,7 +16,9 @@ Checks, all before any motion:
 - drill time above 0 and at least ``drill_time_margin_s`` below the bridge's dead-man limit
   ``drill_max_on_s`` (also the feed-sensor timeout);
 - hole ids unique; holes at least ``min_hole_spacing_m`` apart (both ids and lines named);
-- every pose reachable (``skip_unreachable`` skips them instead), and Z where the nose can both
+- every pose reachable (``skip_unreachable`` skips them instead), a hole with a surface normal (a
+  CAD hole list) within :data:`NORMALITY_TOLERANCE_RAD` of the tool axis the kinematic model gives
+  it (Table 4-1 cannot lean along y0), and Z where the nose can both
   press (the guarded press goes ``press_overtravel_m`` past the panel contact, within the Z limit)
   and retract to the job's height above the panel (within the Z limit);
 - hole count and estimated drilling time at most ``max_holes`` / ``max_estimated_s`` unless the
@@ -32,10 +34,12 @@ import acme_kinematics as ak
 from .job import describe_pose, plan_job
 from .settings import RETRACT_MODES
 
-__all__ = ['BridgeLimits', 'JobRequest', 'JobValidationError', 'MachineLimits', 'Problem', 'ProcessValues',
+__all__ = ['NORMALITY_TOLERANCE_RAD', 'planned_normality_error', 'BridgeLimits', 'JobRequest', 'JobValidationError', 'MachineLimits', 'Problem', 'ProcessValues',
            'ValidatedJob', 'check_request', 'core_reach', 'validate_job']
 
 _Z, _TILT_B, _TILT_A = 0, 3, 4
+#: The aerospace normality tolerance the thesis cites (2.1: +-0.5 deg): beyond it a hole is out of spec.
+NORMALITY_TOLERANCE_RAD = math.radians(0.5)
 #: Problems named in the exception's message (all are in ``problems``).
 _SHOWN = 8
 
@@ -108,13 +112,14 @@ class MachineLimits:
                     return value.get('ros__parameters', {}), path
             return None, path
 
-        kinematics, _ = section('kinematics.yaml', 'kinematics')
+        try:
+            kinematics = ak.load_config()   # the joint limits and the kinematic model (kinematic_model)
+        except FileNotFoundError:
+            kinematics = ak.KinematicsConfig(ak.JointLimits(), ak.Geometry())
         bridge, bridge_path = section('bridge.yaml', 'bridge')
-        joints = ak.JointLimits.from_mapping(kinematics['limits']) if kinematics and 'limits' in kinematics \
-            else ak.JointLimits()
         interlocks = BridgeLimits.from_interlocks(bridge.get('interlocks', {}), f'{bridge_path} interlocks') \
             if bridge else BridgeLimits()
-        return cls(joints, ak.Geometry(), interlocks)
+        return cls(kinematics.limits, kinematics.geometry, interlocks)
 
 
 @dataclass(frozen=True)
@@ -212,6 +217,13 @@ def core_reach(limits=None):
     return reach
 
 
+def planned_normality_error(hole, geometry):
+    """Angle (rad) between the tool axis the model gives ``hole``'s pose and its surface normal; NaN without one."""
+    if hole.normal is None:
+        return math.nan
+    return ak.normality_error(hole.transform(geometry), hole.normal)
+
+
 def validate_job(holes, request, settings, limits=None, resume=None, reach=None, start_q=None):
     """Check a job and plan it; returns a ValidatedJob or raises JobValidationError.
 
@@ -252,6 +264,13 @@ def validate_job(holes, request, settings, limits=None, resume=None, reach=None,
     joints = limits.joints
     for number, (hole, verdict) in enumerate(zip(holes, reaches)):
         message = None if verdict.reachable else f'{verdict.message}'
+        normality = planned_normality_error(hole, limits.geometry)
+        if message is None and normality > NORMALITY_TOLERANCE_RAD:
+            why = (' (tilt A turns about the tool axis, so a normal leaning along y0 cannot be followed; '
+                   'the gimbal kinematic model can)' if limits.geometry.model == 'thesis_table_4_1' else '')
+            message = (f'the surface normal is {math.degrees(normality):.2f} deg from the tool axis the '
+                       f'{limits.geometry.model} model gives this hole, beyond the '
+                       f'+-{math.degrees(NORMALITY_TOLERANCE_RAD):g} deg tolerance{why}')
         if message is None:
             press_d1 = q[number, _Z] - settings.press_overtravel_m
             retract_d1 = q[number, _Z] + process.retract_clearance_m
