@@ -14,6 +14,7 @@ or goes on. Wall-clock watchdogs catch a silent bridge, since sim time stops wit
 """
 import math
 import sys
+from dataclasses import replace
 import threading
 import time
 
@@ -86,9 +87,15 @@ class SequencerNode(Node):
             self.declare_parameter(name, value)
         self.settings = SequencerSettings.from_mapping(
             {name: self.get_parameter(name).value for name in SequencerSettings().as_parameters()})
-        self.add_on_set_parameters_callback(self.parameters_callback)
         #: Joint limits and the bridge's interlocks every goal is validated against (config/*.yaml).
         self.limits = MachineLimits.from_config()
+        # The kinematic model of the graph (kinematics.yaml's /** section, or -p kinematic_model:=...).
+        model = self.declare_parameter(ak.MODEL_PARAMETER, self.limits.geometry.model).value
+        if model not in ak.KINEMATIC_MODELS:
+            raise ValueError(f'parameter {ak.MODEL_PARAMETER}: {model!r} unknown, expected one of '
+                             f'{list(ak.KINEMATIC_MODELS)}')
+        self.limits = replace(self.limits, geometry=replace(self.limits.geometry, model=model))
+        self.add_on_set_parameters_callback(self.parameters_callback)
         self._plant = _PlantView()
         self._goal_lock = threading.Lock()
         self._active_job = None
