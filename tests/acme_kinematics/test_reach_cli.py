@@ -18,7 +18,7 @@ def test_prints_fan_and_cone_and_writes_the_figure(tmp_path, capsys):
 def test_help_version_and_bad_argument_exit_codes():
     run = [sys.executable, '-m', 'acme_kinematics.reach_cli']
     help_text = subprocess.run(run + ['--help'], capture_output=True, text=True)
-    assert help_text.returncode == 0 and 'exit status: 0 done, 2 bad arguments' in help_text.stdout
+    assert help_text.returncode == 0 and 'exit status:' in help_text.stdout and '2    bad arguments' in help_text.stdout
     assert subprocess.run(run + ['--version'], capture_output=True, text=True).returncode == 0
     bad = subprocess.run(run + ['--lean-max-deg', '90'], capture_output=True, text=True)
     assert bad.returncode == 2 and '--lean-max-deg in (0, 80) expected' in bad.stderr

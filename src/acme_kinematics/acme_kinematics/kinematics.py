@@ -130,7 +130,9 @@ def tool_axis(theta4, theta5, geometry=DEFAULT_GEOMETRY):
     Plain floats in, plain floats out (the sim asks at every physics step); the third column of
     :func:`fpk_closed_form`'s rotation.
     """
-    rows = _rotation_entries(geometry.model, np.cos(theta4), np.sin(theta4), np.cos(theta5), np.sin(theta5))
+    scalar = isinstance(theta4, float) and isinstance(theta5, float)
+    cos, sin = (math.cos, math.sin) if scalar else (np.cos, np.sin)   # math: ~20x faster on one float
+    rows = _rotation_entries(geometry.model, cos(theta4), sin(theta4), cos(theta5), sin(theta5))
     return tuple(row[2] for row in rows)
 
 

@@ -161,13 +161,14 @@ class Contact:
     penetration_m: float         # of the nose centre below the tangent plane, along the normal
 
 
-def nose_contact(surface, tcp_m, tool_axis, stiffness_n_per_m, nose_radius_m):
+def nose_contact(surface, tcp_m, tool_axis, stiffness_n_per_m, nose_radius_m, under=None):
     """The contact of a flat nose of radius ``nose_radius_m`` at ``tcp_m`` with unit axis ``tool_axis``.
 
     The tangent plane at the surface point under the nose centre stands for the surface across the
-    nose (its radius is small against the panel's curvature radii).
+    nose (its radius is small against the panel's curvature radii). ``under``: the (height, normal)
+    of that point when the caller already knows it (the nose only moved along z0).
     """
-    height, normal = surface.height_and_normal(tcp_m[0], tcp_m[1])
+    height, normal = under or surface.height_and_normal(tcp_m[0], tcp_m[1])
     cos_error = min(1.0, max(-1.0, sum(a * n for a, n in zip(tool_axis, normal))))
     error = math.acos(cos_error)
     centre = (height - tcp_m[2]) * normal[2]         # depth of the nose centre below the tangent plane

@@ -75,6 +75,7 @@ class SimMachine:
         self._tcp_offset = tuple(map(float, geometry.tcp_offset_m))
         self.panel = c.panel_surface(c.panel_contact_d1_m + self._tcp_offset[2])
         self._contact_cache: tuple[tuple[float, ...], Contact] | None = None
+        self._under_cache: tuple | None = None
         self._rng = np.random.default_rng(c.seed)
         self._t = c.start_time_s
         q = np.asarray(c.initial_q, dtype=float)
@@ -229,12 +230,20 @@ class SimMachine:
             d1, la, lb, theta4, theta5 = q
             x, y = ak.motors_to_xy(la, lb)
             tcp = (x + self._tcp_offset[0], y + self._tcp_offset[1], d1 + self._tcp_offset[2])
-            axis = tuple(map(float, ak.tool_axis(theta4, theta5, self.geometry)))
-            try:
-                contact = nose_contact(self.panel, tcp, axis, self.config.contact_stiffness_n_per_m,
-                                       self.config.nose_radius_m)
-            except ValueError:  # beyond the edge of a cylinder or sphere: nothing under the nose
+            if self._under_cache is None or self._under_cache[0] != q[1:]:
+                # What is under the nose and where the tool points change with X-Y and the tilts only.
+                axis = ak.tool_axis(theta4, theta5, self.geometry)
+                try:
+                    under = self.panel.height_and_normal(tcp[0], tcp[1])
+                except ValueError:  # beyond the edge of a cylinder or sphere: nothing under the nose
+                    under = None
+                self._under_cache = (q[1:], axis, under)
+            _, axis, under = self._under_cache
+            if under is None:
                 contact = Contact(0.0, 0.0, math.nan, -math.inf)
+            else:
+                contact = nose_contact(self.panel, tcp, axis, self.config.contact_stiffness_n_per_m,
+                                       self.config.nose_radius_m, under)
             self._contact_cache = (q, contact)
         return self._contact_cache[1]
 
