@@ -1,8 +1,8 @@
 """`acme-cell`: the whole ACME graph in simulation, launch-free, drilling the shipped sample grid.
 
-Starts three processes in the namespace (default ``/acme``), each with ``/clock:=<ns>/clock``:
-the bridge (sim backend, autostart, ``sim.real_time_factor`` = ``--speed``), the kinematics node and
-the sequencer; then plays the cell in this process: a simulated cobot/PLC that answers the
+Starts four processes in the namespace (default ``/acme``), each with ``/clock:=<ns>/clock``:
+the bridge (sim backend, autostart, ``sim.real_time_factor`` = ``--speed``), the kinematics node,
+the state publisher (/tf, /tf_static, robot_description) and the sequencer; then plays the cell in this process: a simulated cobot/PLC that answers the
 ``cell_handshake`` (confirms placement on READY_FOR_PLACEMENT, releases after DONE) while the drill
 client sends the job and shows its progress. Prints the per-hole table and the cycle-time summary,
 writes the run report, stops the graph (Ctrl-C cancels the job safely first).
@@ -47,9 +47,10 @@ CELL_EXIT_CODES = {
 }
 #: What ``acme-cell`` starts, in start order (it stops them in the reverse order).
 GRAPH_NODES = (
-# kinematics.yaml's /** section (kinematic_model) reaches every node that computes kinematics.
+    # kinematics.yaml's /** section (kinematic_model) reaches every node that computes kinematics.
     ('bridge', 'acme_hw_bridge.bridge_node', ('bridge.yaml', 'kinematics.yaml')),
     ('kinematics', 'acme_kinematics.kinematics_node', ('kinematics.yaml',)),
+    ('state_publisher', 'acme_description.state_publisher', ('description.yaml', 'kinematics.yaml')),
     ('sequencer', 'acme_sequencer.sequencer_node', ('sequencer.yaml', 'kinematics.yaml')),
 )
 
@@ -77,7 +78,7 @@ def _config(name):
 
 
 class GraphProcesses:
-    """The bridge, kinematics and sequencer nodes of one ACME graph, each in its own process.
+    """The bridge, kinematics, state publisher and sequencer nodes of one ACME graph, each in its own process.
 
     Parameters
     ----------
@@ -113,11 +114,11 @@ class GraphProcesses:
         """Start every node (the sequencer may be restarted alone with :meth:`start_sequencer`)."""
         bridge_params = {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)),
                          **self.extra_bridge_params}
-        for name, module, config_name in GRAPH_NODES:
+        for name, module, config_names in GRAPH_NODES:
             if name == 'sequencer':
                 self.start_sequencer()
             else:
-                self._spawn(name, module, config_name, bridge_params if name == 'bridge' else {})
+                self._spawn(name, module, config_names, bridge_params if name == 'bridge' else {})
         return self
 
     def start_sequencer(self):
@@ -125,7 +126,7 @@ class GraphProcesses:
         params = dict(self.extra_sequencer_params)
         if self.journal_dir:
             params['journal_dir'] = self.journal_dir
-        self._spawn('sequencer', 'acme_sequencer.sequencer_node', ('sequencer.yaml', 'kinematics.yaml'), params)
+        self._spawn(*GRAPH_NODES[-1], params)   # the sequencer: last in GRAPH_NODES
 
     def kill(self, name):
         """SIGKILL one node (a crash), and reap it."""
@@ -238,8 +239,9 @@ class CellSimulator:
 
 
 def _parse_args(argv):
-    starts = '\n'.join(f'  {name:<11} python -m {module} --params-file config/{config_name}'
-                       for name, module, config_name in GRAPH_NODES)
+    starts = '\n'.join(f'  {name:<15} python -m {module} '
+                       + ' '.join(f'--params-file config/{config}' for config in config_names)
+                       for name, module, config_names in GRAPH_NODES)
     parser = program_parser('acme-cell', 'acme_sequencer', __doc__.split('\n\n')[0], CELL_EXIT_CODES,
                             epilog='starts, each in its own process, in the graph namespace (use_sim_time, '
                                    '/clock remapped into it):\n' + starts + '\nand plays the cobot/PLC '

@@ -42,8 +42,8 @@ from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, pro
 
 from .cad import load_cad_holes, load_placement
 from .journal import RESOLUTIONS, HoleJournal, JournalError, job_id_from_text
-from .poses import PosesFileError, format_number, hole_message, load_poses, program_hash
-from .report import HoleRow, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
+from .poses import PosesFileError, format_number, load_poses, program_hash
+from .report import HoleRow, JobInfo, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
 from .sequence import HOLE_PHASES_IN_ORDER, Outcome
 from .settings import RETRACT_MODES, SequencerSettings, load_settings
 from .validation import JobRequest, JobValidationError, MachineLimits, planned_normality_error, validate_job
@@ -55,12 +55,18 @@ THESIS_CYCLE_S = 12.0
 EXIT_OK, EXIT_HOLES, EXIT_INPUT, EXIT_NO_SEQUENCER, EXIT_CANCELLED = 0, 1, 2, 3, 130
 DRILL_EXIT_CODES = {
     EXIT_OK: 'every hole drilled (or skipped by request)',
-    EXIT_HOLES: 'a hole failed or is unconfirmed, or the job stopped',
-    EXIT_INPUT: 'bad input: poses file, unreachable pose, settings (the message names file, line and field)',
+    EXIT_HOLES: 'a hole failed or is unconfirmed, the job stopped, or the sequencer refused it (e.g. a finished job)',
+    EXIT_INPUT: 'bad input: poses file, option, unreachable pose, settings (the message names file, line and field); '
+                'no terminal to confirm on without --yes; resume not agreed; resolve refused',
     EXIT_NO_SEQUENCER: 'no sequencer, goal rejected, or the sequencer vanished',
     EXIT_CANCELLED: 'cancelled (Ctrl-C)',
     EXIT_BROKEN_PIPE: 'the reader of the output closed the pipe',
 }
+
+
+def _mm_deg(pose_m_rad):
+    x, y, z, a, b = pose_m_rad
+    return (x * 1e3, y * 1e3, z * 1e3, math.degrees(a), math.degrees(b))
 
 
 def program_name(path):
@@ -109,13 +115,33 @@ class JobRun:
     rejected: bool = False
     cancelled: bool = False
     lost: bool = False      # the sequencer vanished before answering (crash): see its journal
+    holes: list = field(default_factory=list)      # the program's HolePose, goal order
+    identity: dict = field(default_factory=dict)   # program, program_hash, panel_id, operator
 
     def rows(self):
-        """HoleRow per hole of the result (goal order)."""
+        """HoleRow per hole of the result (goal order), with the commanded and measured poses (mm, deg)."""
         if self.result is None:
             return []
-        return [HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time, h.normality_error)
-                for h in self.result.holes]
+        rows = []
+        for h in self.result.holes:
+            commanded = ()
+            if h.index < len(self.holes):
+                hole = self.holes[h.index]
+                commanded = _mm_deg((*hole.position_m, hole.tilt_a_rad, hole.tilt_b_rad))
+            rows.append(HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time,
+                                commanded, _mm_deg(h.measured_pose) if len(h.measured_pose) == 5 else (),
+                                h.mean_clamp_force, h.feed_end_reached, h.vibration_rms, h.avc_state, h.start_utc,
+                                h.end_utc, h.normality_error))
+        return rows
+
+    def job_info(self):
+        """The JobInfo of the run report."""
+        result = self.result
+        return JobInfo(self.job_id, self.identity.get('panel_id', ''), self.identity.get('program', ''),
+                       self.identity.get('program_hash', ''), self.identity.get('operator', ''),
+                       result.software_version if result else '', result.config_hash if result else '',
+                       result.clamp_force_threshold if result else math.nan,
+                       result.clamp_force_stop if result else math.nan, self.status)
 
     def exit_code(self):
         """The command's exit status for this run."""
@@ -129,7 +155,9 @@ class JobRun:
 
 
 class DrillClient:
-    """A small rclpy client of the sequencer (also used by ``acme-cell``, the tests and the benchmark).
+    """The drill command's client of the sequencer, on :class:`acme_sequencer.commander.AcmeCommander`
+    (also used by ``acme-cell``, the tests and the benchmark): one blocking :meth:`drill` that records
+    what the client saw (feedback events, the clamp-force trace) in a :class:`JobRun`.
 
     Parameters
     ----------
@@ -141,64 +169,42 @@ class DrillClient:
     """
 
     def __init__(self, namespace='/acme', node_name=None, context=None, geometry=None):
-        import rclpy
-        from rclpy.executors import MultiThreadedExecutor
-        from rclpy.node import Node
         from rclpy.qos import qos_profile_sensor_data
-        from std_srvs.srv import Trigger
 
-        from acme_msgs_py.action import DrillSequence
         from acme_msgs_py.msg import ClampForce
 
-        from .action_client import LockedActionClient
-        from acme_msgs_py.graph import graph_ros_args
+        from .commander import AcmeCommander
 
-        self.geometry = geometry
-
-        self.namespace = '/' + namespace.strip('/')
-        self._rclpy = rclpy
-        ros_args = graph_ros_args([], self.namespace)
-        self.node = Node(node_name or f'drill_{id(self) & 0xffffff:x}', cli_args=ros_args, context=context,
-                         use_global_arguments=False)
-        self._action = LockedActionClient(self.node, DrillSequence, 'drill_sequence')
-        self._confirm = self.node.create_client(Trigger, 'confirm_placement')
-        self._release = self.node.create_client(Trigger, 'release')
+        self.commander = AcmeCommander(namespace, node_name or f'drill_{id(self) & 0xffffff:x}', context=context,
+                                       geometry=geometry)
+        self.namespace = self.commander.namespace
+        self.node = self.commander.node
         self._run = None
         self._lock = threading.Lock()
         self.node.create_subscription(ClampForce, 'clamp_force', self._on_clamp, qos_profile_sensor_data)
-        self._executor = MultiThreadedExecutor(num_threads=2, context=context)
-        self._executor.add_node(self.node)
-        self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
-        self._spinner.start()
-        self._goal_handle = None
         self._abandon = threading.Event()
         self.on_feedback = None
 
     def close(self):
         """Stop spinning and destroy the node."""
-        self._executor.shutdown(timeout_sec=2.0)
-        self._spinner.join(2.0)
-        self.node.destroy_node()
+        self.commander.destroy()
 
     def wait_for_sequencer(self, timeout_s=10.0):
-        """True once the drill_sequence action server is there."""
-        return self._action.wait_for_server(timeout_sec=timeout_s)
+        """True once the sequencer's drill_sequence action and services are there."""
+        return self.commander.wait_until_active(timeout_s)
 
     def confirm_placement(self, timeout_s=5.0):
         """Call confirm_placement; returns (success, message)."""
-        return self._trigger(self._confirm, timeout_s)
+        return self.commander.confirm_placement(timeout_s)
 
     def release(self, timeout_s=5.0):
         """Call release (vacuum off after a job); returns (success, message)."""
-        return self._trigger(self._release, timeout_s)
+        return self.commander.release(timeout_s)
 
     def cancel(self):
-        """Ask the sequencer to cancel the running goal (it makes the machine safe)."""
-        handle = self._goal_handle
-        if handle is not None:
-            handle.cancel_goal_async()
-            if self._run is not None:
-                self._run.cancelled = True
+        """Ask the sequencer to cancel the running goal (it makes the machine safe); does not wait."""
+        if self.commander.cancel_task(timeout_s=0) and self._run is not None:
+            self._run.cancelled = True
 
     def abandon(self):
         """Stop waiting for the running goal's result (e.g. the sequencer is known dead); ``drill`` returns lost."""
@@ -229,64 +235,46 @@ class DrillClient:
         -------
         JobRun
         """
-        from acme_msgs_py.action import DrillSequence
+        from .commander import TaskResult
 
         request = request or JobRequest(**request_values)
-        goal = DrillSequence.Goal(job_id=job_id, skip_unreachable=request.skip_unreachable,
-                                  placement_confirmed=placement_confirmed,
-                                  clamp_force_threshold=float(request.clamp_force_threshold_n),
-                                  drill_time=float(request.drill_time_s), retract=request.retract,
-                                  allow_large=request.allow_large, resume=resume, program=program,
-                                  program_hash=program_hash, panel_id=panel_id, operator_name=operator)
-        # The tilts as the graph's kinematic model reads them (the configured one unless given).
-        geometry = self.geometry or MachineLimits.from_config().geometry
-        goal.holes = [hole_message(h, geometry) for h in holes]
-        run = JobRun(job_id)
+        run = JobRun(job_id, holes=list(holes), identity=dict(program=program, program_hash=program_hash,
+                                                              panel_id=panel_id, operator=operator))
         self._abandon.clear()
         with self._lock:
             self._run = run
-        done = threading.Event()
-        sent = self._action.send_goal_async(goal, feedback_callback=self._on_feedback)
-        sent.add_done_callback(lambda _: done.set())
-        if not done.wait(10.0) or not sent.result().accepted:
-            run.rejected = True
-            return run
-        self._goal_handle = sent.result()
-        finished = threading.Event()
-        result_future = self._goal_handle.get_result_async()
-        result_future.add_done_callback(lambda _: finished.set())
-        deadline = None if timeout_s is None else time.monotonic() + timeout_s
-        last_seen = time.monotonic()
-        while not finished.wait(0.1):
-            if deadline is not None and time.monotonic() > deadline and not run.cancelled:
-                self.cancel()
-            if self._action.server_is_ready():
-                last_seen = time.monotonic()
-            if self._abandon.is_set() or time.monotonic() - last_seen > lost_after_s:
-                run.lost = True
-                self._goal_handle = None
-                with self._lock:
-                    self._run = None
+        commander = self.commander
+        commander.lost_after_s = lost_after_s
+        accepted = commander.drill_holes(
+            holes, job_id, placement_confirmed=placement_confirmed, skip_unreachable=request.skip_unreachable,
+            clamp_force_threshold_n=request.clamp_force_threshold_n, drill_time_s=request.drill_time_s,
+            feedback_callback=self._on_feedback, resume=resume, retract=request.retract,
+            allow_large=request.allow_large, program=program, program_hash=program_hash, panel_id=panel_id,
+            operator_name=operator)
+        try:
+            if not accepted:
+                run.rejected = True
                 return run
-        response = result_future.result()
-        run.result = response.result
-        run.status = {4: 'succeeded', 5: 'canceled', 6: 'aborted'}.get(response.status, str(response.status))
-        run.cancelled = run.cancelled or response.status == 5
-        self._goal_handle = None
-        with self._lock:
-            self._run = None
-        return run
-
-    def _trigger(self, client, timeout_s):
-        from std_srvs.srv import Trigger
-        if not client.wait_for_service(timeout_sec=timeout_s):
-            return False, f'service {client.srv_name} not available'
-        done = threading.Event()
-        future = client.call_async(Trigger.Request())
-        future.add_done_callback(lambda _: done.set())
-        if not done.wait(timeout_s):
-            return False, f'no answer from {client.srv_name}'
-        return future.result().success, future.result().message
+            deadline = None if timeout_s is None else time.monotonic() + timeout_s
+            while not commander.is_task_complete():
+                if deadline is not None and time.monotonic() > deadline and not run.cancelled:
+                    self.cancel()
+                if self._abandon.is_set():
+                    commander.abandon_task()
+                    run.lost = True
+                    return run
+                time.sleep(0.1)
+            if commander.get_result() is TaskResult.LOST:
+                run.lost = True
+                return run
+            run.result = commander.get_job_result()
+            status = commander.status
+            run.status = {4: 'succeeded', 5: 'canceled', 6: 'aborted'}.get(status, str(status))
+            run.cancelled = run.cancelled or status == 5
+            return run
+        finally:
+            with self._lock:
+                self._run = None
 
     def _now_s(self):
         return self.node.get_clock().now().nanoseconds * 1e-9
@@ -296,8 +284,7 @@ class DrillClient:
             if self._run is not None and not msg.stale:
                 self._run.trace.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.force))
 
-    def _on_feedback(self, message):
-        feedback = message.feedback
+    def _on_feedback(self, feedback):
         with self._lock:
             run = self._run
             if run is not None:
@@ -378,7 +365,9 @@ def print_model_reach(path, placement, settings, request, out=None):
 
 
 def _parse_args(argv):
-    parser = program_parser('acme-drill', 'acme_sequencer', __doc__.split('\n\n')[0], DRILL_EXIT_CODES)
+    parser = program_parser('acme-drill', 'acme_sequencer', __doc__.split('\n\n')[0], DRILL_EXIT_CODES,
+                            epilog='acme-drill resolve JOB HOLE --as drilled|redrill|skip decides an UNCONFIRMED hole '
+                                   '(acme-drill resolve --help)')
     parser.add_argument('--poses', required=True, type=Path,
                         help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV); with --placement a CAD hole '
                              'list (CSV [id,] x_mm,y_mm,z_mm,nx,ny,nz in the part frame)')
@@ -633,7 +622,7 @@ def finish_run(client, run, report_dir, release=False, out=sys.stdout):
         return EXIT_NO_SEQUENCER
     print_summary(run, out)
     stem = f'{run.job_id}-{time.strftime("%Y%m%dT%H%M%S")}'
-    paths = write_report(report_dir, stem, run.rows(), run.events, run.trace)
+    paths = write_report(report_dir, stem, run.rows(), run.events, run.trace, run.job_info())
     print('report: ' + ', '.join(str(p) for p in paths), file=out)
     if release and run.status == 'succeeded':
         _, message = client.release()

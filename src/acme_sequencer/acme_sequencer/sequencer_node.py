@@ -28,13 +28,14 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profi
 from rcl_interfaces.msg import SetParametersResult
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
+from unique_identifier_msgs.msg import UUID
 
 import acme_kinematics as ak
-from acme_msgs_py.action import DrillSequence, MoveTo
+from acme_msgs_py.action import Drill, DrillSequence, MoveTo
 from acme_msgs_py.conversions import joint_state_to_vector
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
-from acme_msgs_py.msg import CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
+from acme_msgs_py.msg import AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
 from acme_msgs_py.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
@@ -45,7 +46,7 @@ from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings, software_version
 from .validation import JobRequest, MachineLimits, check_request, planned_normality_error, validate_job
 
-__all__ = ['SequencerNode', 'main']
+__all__ = ['SequencerNode', 'feedback_for', 'hole_result_msg', 'main']
 
 _AT_TARGET_M = 0.0005   # d1 within this of a Z target counts as there (m)
 _FIRST_TRY_WALL_S = 1.0  # wall time a service has to answer before the request is sent again (s)
@@ -72,13 +73,43 @@ class _PlantView:
         self.peak_clamp_force_n = 0.0
         self.vacuum = None
         self.tool = None
+        self.avc = None
+        self.start_drilling()
+        self.drilling = False
+
+    def start_drilling(self):
+        """Start the per-hole drilling statistics (mean clamp force, feed end, AVC) for the run report."""
+        with self.condition:
+            self.drilling = True
+            self.force_sum, self.force_count, self.feed_end = 0.0, 0, False
+            self.avc_square_sum, self.avc_count, self.avc_states = 0.0, 0, set()
 
     def update(self, **values):
         with self.condition:
             for name, value in values.items():
                 setattr(self, name, value)
-            if 'clamp_force_n' in values and math.isfinite(values['clamp_force_n']):
-                self.peak_clamp_force_n = max(self.peak_clamp_force_n, values['clamp_force_n'])
+            force = values.get('clamp_force_n', math.nan)
+            if math.isfinite(force):
+                self.peak_clamp_force_n = max(self.peak_clamp_force_n, force)
+            if not self.drilling:
+                return
+            if math.isfinite(force):
+                self.force_sum, self.force_count = self.force_sum + force, self.force_count + 1
+            if values.get('tool') is not None and values['tool'].feed_at_end:
+                self.feed_end = True
+            avc = values.get('avc')
+            if avc is not None:
+                if math.isfinite(avc.accel_rms):
+                    self.avc_square_sum, self.avc_count = self.avc_square_sum + avc.accel_rms ** 2, self.avc_count + 1
+                self.avc_states.add('engaged' if avc.engaged else f'off{": " + avc.supervisor if avc.supervisor else ""}')
+
+    def drilling_details(self):
+        """The drilling statistics so far: mean clamp force (N), feed end, vibration RMS (m/s^2), AVC state."""
+        with self.condition:
+            return {'mean_clamp_force_n': self.force_sum / self.force_count if self.force_count else math.nan,
+                    'feed_end_reached': self.feed_end,
+                    'vibration_rms_m_s2': math.sqrt(self.avc_square_sum / self.avc_count) if self.avc_count else math.nan,
+                    'avc_state': ', '.join(sorted(self.avc_states))}
             self.condition.notify_all()
 
 
@@ -104,7 +135,6 @@ class SequencerNode(Node):
         self._goal_lock = threading.Lock()
         self._active_job = None
         self._sequence = None
-        self._normality_rad = {}   # hole index -> normality error (rad) of the running job
         self._placement = threading.Event()
         self._move_handle = None
         #: Figures of the last job: wall time spent outside plant waits, per hole (s), for the benchmark.
@@ -112,7 +142,7 @@ class SequencerNode(Node):
         self._waiting_wall_s = 0.0
         work = ReentrantCallbackGroup()
         state = MutuallyExclusiveCallbackGroup()
-        self.create_subscription(JointState, 'joint_states', self._on_joints, qos_profile_sensor_data,
+        self.create_subscription(JointState, 'motor_states', self._on_joints, qos_profile_sensor_data,
                                  callback_group=state)
         self.create_subscription(ClampForce, 'clamp_force', self._on_clamp, qos_profile_sensor_data,
                                  callback_group=state)
@@ -120,6 +150,8 @@ class SequencerNode(Node):
                                  qos_profile_sensor_data, callback_group=state)
         self.create_subscription(ToolState, 'tool_state', lambda m: self._plant.update(tool=m),
                                  qos_profile_sensor_data, callback_group=state)
+        self.create_subscription(AvcTelemetry, 'avc/telemetry', lambda m: self._plant.update(avc=m), 10,
+                                 callback_group=state)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
         self._handshake = self.create_publisher(CellHandshake, 'cell_handshake', latched)
@@ -128,6 +160,9 @@ class SequencerNode(Node):
         # The execute callback runs as an executor task, outside its server's group.
         replies = MutuallyExclusiveCallbackGroup()
         self._move = LockedActionClient(self, MoveTo, 'move_to', callback_group=MutuallyExclusiveCallbackGroup())
+        # The bridge's drill action: its goal stays alive only while we send its UUID (see _drill).
+        self._drill_action = LockedActionClient(self, Drill, 'drill', callback_group=MutuallyExclusiveCallbackGroup())
+        self._drill_heartbeat = self.create_publisher(UUID, 'drill/heartbeat', 10)
         self._service_clients = {name: self.create_client(kind, name, callback_group=replies) for name, kind in
                                  (('vacuum', SetBool), ('drill', SetBool), ('home', Trigger),
                                   ('kinematics/ipk_batch', BatchInverseKinematics))}
@@ -264,8 +299,11 @@ class SequencerNode(Node):
         self._sequence = sequence
         self._placement.clear()
         job = _Job(goal_handle, goal.job_id, plan, sequence, process, self._now_s())
-        # Normality error per hole: planned (a CAD normal) until the bridge reports it at drill-on.
-        self._normality_rad = {i: planned_normality_error(h, self.limits.geometry) for i, h in enumerate(validated.holes)}
+        # The bridge refuses X-Y travel below the lowest retract height of the job (a second, independent check).
+        job.min_travel_d1_m = min((retract_d1_m(plan.holes[i].q[Z], plan.holes[i].q[Z], process.retract_clearance_m,
+                                                ak.HOME_Q[Z]) for i in plan.order), default=0.0)
+        # Normality error per hole: the planned one (a CAD normal) where the bridge reports none at drill-on.
+        job.planned_normality_rad = [planned_normality_error(h, self.limits.geometry) for h in validated.holes]
         self.get_logger().info(
             f'job {goal.job_id!r}: {len(plan.order)} holes to drill, {len(plan.preset)} decided before motion, '
             f'estimated {plan.estimate.total_s:.1f} s of drilling')
@@ -283,7 +321,7 @@ class SequencerNode(Node):
                 phase = sequence.handle(interrupt.event, self._now_s(), interrupt.detail,
                                         peak_clamp_force_n=self._plant.peak_clamp_force_n,
                                         drill_time_s=job.drill_time_s_measured,
-                                        drill_came_on=interrupt.drill_came_on)
+                                        drill_came_on=interrupt.drill_came_on, details=self._hole_details(job))
                 if phase is Phase.SAFING:
                     job.drilling_announced = False
                     self._publish_handshake(CellHandshake.FAULT, goal.job_id, sequence.message)
@@ -364,8 +402,9 @@ class SequencerNode(Node):
             if not job.drilling_announced:
                 job.drilling_announced = True
                 self._publish_handshake(CellHandshake.DRILLING, job.job_id, '')
-            self._plant.update(peak_clamp_force_n=0.0)
+            self._plant.update(peak_clamp_force_n=0.0, drilling=False)
             job.drill_time_s_measured = math.nan
+            job.hole_wall_start, job.measured_pose = time.time(), ()
             if job.pending_move is not None:
                 # Started by the previous hole's retract: the bridge moves X-Y once Z is clear.
                 handle, job.pending_move = job.pending_move, None
@@ -437,28 +476,57 @@ class SequencerNode(Node):
                 TILT_A: hole.q[TILT_A]}
 
     def _drill(self, job):
-        reply = self._call('drill', SetBool.Request(data=True), check=False)
-        if not reply.success:
-            raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {reply.message}', drill_came_on=False)
-        on_s = self._now_s()  # after the answer: the solenoid is on for at least the drill time
-        tool = self._plant.tool
-        if tool is not None and math.isfinite(tool.normality_error) and job.sequence.current is not None:
-            self._normality_rad[job.sequence.current.index] = tool.normality_error
+        """One hole with the bridge's drill action: it times the drill, ends it and answers once the drill is off."""
+        feed_end = self.settings.drill_end != 'time'
+        goal = Drill.Goal(duration=float(job.drill_time_s), until_feed_end=feed_end,
+                          timeout=float(self.settings.drill_timeout_s) if feed_end else 0.0)
+        if not self._discovered(self._drill_action.server_is_ready):
+            raise _Interrupt(Event.BRIDGE_LOST, 'drill action server not available')
+        handle = self._await(self._drill_action.send_goal_async(goal), 'drill goal', job)
+        if not handle.accepted:
+            raise _Interrupt(Event.BRIDGE_FAULT, 'drill goal not accepted by the bridge', drill_came_on=False)
+        # Heartbeats from a thread of their own (wall clock, 20 Hz), not an executor timer that busy
+        # callbacks could delay: the bridge stops the drill of a requester silent for 0.8 s.
+        ended = threading.Event()
+        heartbeat = UUID(uuid=list(handle.goal_id.uuid))
+
+        def beat():
+            while not ended.wait(0.05):
+                self._drill_heartbeat.publish(heartbeat)
+        threading.Thread(target=beat, name='drill-heartbeat', daemon=True).start()
+        on_s = self._now_s()
+        q = self._plant.q
+        job.measured_pose = (*ak.fpk(q, self.limits.geometry)[:3, 3], q[TILT_A], q[TILT_B]) if q is not None else ()
+        # The bridge's tilt error where the nose meets the panel (the sim knows its surface), else the planned one.
+        tool, index = self._plant.tool, job.sequence.current.index
+        measured = tool.normality_error if tool is not None else math.nan
+        job.normality_error_rad = measured if math.isfinite(measured) else job.planned_normality_rad[index]
+        self._plant.start_drilling()
         try:
-            if self.settings.drill_end == 'time':
-                self._wait(lambda: False, job.drill_time_s, 'drilling', job, timeout_event=None)
-            else:
-                minimum = on_s + job.drill_time_s
-                self._wait(lambda: self._plant.tool is not None and self._plant.tool.feed_at_end
-                           and self._now_s() >= minimum, self.settings.drill_timeout_s, 'feed-stroke end', job,
-                           timeout_event=Event.BRIDGE_FAULT)
+            outcome = self._await(handle.get_result_async(), 'drilling', job, timeout_event=Event.BRIDGE_FAULT,
+                                  timeout_s=job.drill_time_s + self.settings.drill_timeout_s + 1.0)
+        except _Interrupt:
+            handle.cancel_goal_async()
+            raise
         finally:
+            ended.set()
             job.drill_time_s_measured = self._now_s() - on_s
-        self._call('drill', SetBool.Request(data=False))
-        drill_time_s = self._now_s() - on_s
-        # Z moves only once the machine itself reports the drill off.
-        self._wait(lambda: self._plant.tool is not None and not self._plant.tool.drill_on, 1.0, 'drill off', job)
-        return {'peak_clamp_force_n': self._plant.peak_clamp_force_n, 'drill_time_s': drill_time_s}
+            self._plant.update(drilling=False)
+        result = outcome.result
+        if not result.success:
+            if result.message.startswith('drill refused'):
+                raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {result.message}', drill_came_on=False)
+            raise _Interrupt(Event.BRIDGE_FAULT, f'drill stopped: {result.message}')
+        return {'peak_clamp_force_n': self._plant.peak_clamp_force_n, 'drill_time_s': result.drill_time,
+                'details': self._hole_details(job)}
+
+    def _hole_details(self, job):
+        """What the run report records of the current hole besides the outcome (JSON values; UTC wall clock)."""
+        details = {'measured_pose': [float(v) for v in job.measured_pose], 'start_utc': job.hole_wall_start,
+                   'end_utc': time.time()}
+        if job.measured_pose:
+            details.update(self._plant.drilling_details(), normality_error_rad=job.normality_error_rad)
+        return details
 
     def _make_safe(self, job):
         """Drill off, stop any move, Z fully retracted; only a lost bridge interrupts this."""
@@ -477,11 +545,14 @@ class SequencerNode(Node):
         result = DrillSequence.Result()
         sequence = job.sequence
         results = sequence.ordered_results()
-        result.holes = [self._hole_msg(r) for r in results]
+        result.holes = [hole_result_msg(r) for r in results]
         count = {outcome: sum(r.outcome is outcome for r in results) for outcome in Outcome}
         result.drilled, result.failed = count[Outcome.DRILLED], count[Outcome.FAILED]
         result.skipped, result.unconfirmed = count[Outcome.SKIPPED], count[Outcome.UNCONFIRMED]
         result.success = sequence.phase is Phase.DONE and not result.failed and not result.unconfirmed
+        result.software_version, result.config_hash = software_version(), self._config_hash()
+        result.clamp_force_threshold = job.threshold_n
+        result.clamp_force_stop = job.threshold_n * self.settings.clamp_force_margin
         try:
             journal.job_ended(sequence.phase.value, result.success, drilled=result.drilled, failed=result.failed,
                               skipped=result.skipped, unconfirmed=result.unconfirmed)
@@ -521,7 +592,8 @@ class SequencerNode(Node):
         """Send a move_to goal and wait for its acceptance; returns the goal handle (None if refused and allowed)."""
         if not self._discovered(self._move.server_is_ready):
             raise _Interrupt(Event.BRIDGE_LOST, 'move_to action server not available')
-        goal = MoveTo.Goal(mode=MoveTo.Goal.JOINT, speed_scale=1.0, stop_at_clamp_force=float(stop_at_clamp_force_n))
+        goal = MoveTo.Goal(mode=MoveTo.Goal.JOINT, speed_scale=1.0, stop_at_clamp_force=float(stop_at_clamp_force_n),
+                           min_travel_z=float(job.min_travel_d1_m if set(targets) - {Z} and not job.safing else 0.0))
         goal.joint_target = JointState(name=[JOINT_NAMES[i] for i in targets],
                                        position=[float(v) for v in targets.values()])
         accepted = self._await(self._move.send_goal_async(goal), 'move_to goal', job)
@@ -680,34 +752,8 @@ class SequencerNode(Node):
         return retract_d1_m(hole.q[Z], hole.q[Z], job.process.retract_clearance_m, ak.HOME_Q[Z])
 
     def _feedback(self, job):
-        sequence = job.sequence
-        feedback = DrillSequence.Feedback()
-        hole = sequence.current
-        feedback.total = len(sequence.holes)
-        feedback.index = hole.index if hole else 0
-        feedback.hole_id = hole.hole_id if hole else ''
-        feedback.phase = sequence.phase.value
-        force = self._plant.clamp_force_n
-        feedback.clamp_force = force if math.isfinite(force) else 0.0
-        now = self._now_s()
-        feedback.elapsed = now - job.t0_s
-        if sequence.phase not in TERMINAL_PHASES:
-            feedback.remaining_estimate = job.plan.estimate.remaining_s(sequence.done_count)
-        feedback.message = sequence.message
-        if sequence.last_finished is not None:  # O(1): no scan of the holes per message
-            feedback.last_result = self._hole_msg(sequence.last_finished)
-        job.goal_handle.publish_feedback(feedback)
-
-    def _hole_msg(self, result):
-        msg = HoleResultMsg(id=result.hole_id, index=result.index, outcome=result.outcome.value, reason=result.reason)
-        for field, value in (('start', result.start_s), ('end', result.end_s)):
-            if math.isfinite(value):
-                getattr(msg, field).sec = int(value)
-                getattr(msg, field).nanosec = int((value - int(value)) * 1e9)
-        msg.peak_clamp_force = result.peak_clamp_force_n if math.isfinite(result.peak_clamp_force_n) else 0.0
-        msg.drill_time = result.drill_time_s if math.isfinite(result.drill_time_s) else 0.0
-        msg.normality_error = float(self._normality_rad.get(result.index, math.nan))
-        return msg
+        job.goal_handle.publish_feedback(feedback_for(DrillSequence.Feedback(), job.sequence, job.plan.estimate,
+                                                      self._plant.clamp_force_n, self._now_s() - job.t0_s))
 
     def _publish_handshake(self, state, job_id, detail):
         self._handshake.publish(CellHandshake(state=state, job_id=job_id, detail=detail,
@@ -730,6 +776,48 @@ def _normal_or_none(vector):
     return normal if any(normal) else None
 
 
+def feedback_for(feedback, sequence, estimate, clamp_force_n, elapsed_s):
+    """Fill a DrillSequence feedback from the sequence: O(1) in the number of holes (no scan per message)."""
+    hole = sequence.current
+    feedback.total = len(sequence.holes)
+    feedback.index = hole.index if hole else 0
+    feedback.hole_id = hole.hole_id if hole else ''
+    feedback.phase = sequence.phase.value
+    feedback.clamp_force = clamp_force_n if math.isfinite(clamp_force_n) else 0.0
+    feedback.elapsed = elapsed_s
+    if sequence.phase not in TERMINAL_PHASES:
+        feedback.remaining_estimate = estimate.remaining_s(sequence.done_count)
+    feedback.message = sequence.message
+    if sequence.last_finished is not None:
+        feedback.last_result = hole_result_msg(sequence.last_finished)
+    return feedback
+
+
+def hole_result_msg(result):
+    """A HoleResult message of a sequence HoleResult, with the run report's measurements."""
+    msg = HoleResultMsg(id=result.hole_id, index=result.index, outcome=result.outcome.value, reason=result.reason)
+    for field, value in (('start', result.start_s), ('end', result.end_s)):
+        if math.isfinite(value):
+            getattr(msg, field).sec = int(value)
+            getattr(msg, field).nanosec = int((value - int(value)) * 1e9)
+    msg.peak_clamp_force = _finite_or(result.peak_clamp_force_n, 0.0)
+    msg.drill_time = _finite_or(result.drill_time_s, 0.0)
+    details = result.details or {}
+    msg.measured_pose = [float(v) for v in details.get('measured_pose', ())]
+    msg.mean_clamp_force = _finite_or(details.get('mean_clamp_force_n', 0.0), 0.0)
+    msg.feed_end_reached = bool(details.get('feed_end_reached', False))
+    msg.vibration_rms = float(details.get('vibration_rms_m_s2', math.nan))
+    msg.avc_state = str(details.get('avc_state', ''))
+    msg.start_utc = float(details.get('start_utc', 0.0))
+    msg.end_utc = float(details.get('end_utc', 0.0))
+    msg.normality_error = float(details.get('normality_error_rad', math.nan))
+    return msg
+
+
+def _finite_or(value, default):
+    return float(value) if value is not None and math.isfinite(value) else default
+
+
 def _joint_vector_or_nan(joint_state):
     try:
         return joint_state_to_vector(joint_state)
@@ -749,6 +837,11 @@ class _Job:
         self.drilling_announced = False
         self.pending_move = None     # a move sent in RETRACTING that the next POSITIONING finishes
         self.drill_time_s_measured = math.nan
+        self.min_travel_d1_m = 0.0   # the lowest retract height of the job: the bridge refuses X-Y travel below
+        self.hole_wall_start = math.nan
+        self.measured_pose = ()
+        self.planned_normality_rad = []   # per hole (goal order), rad; NaN where the program gives no normal
+        self.normality_error_rad = math.nan
 
 
 def main(args=None):

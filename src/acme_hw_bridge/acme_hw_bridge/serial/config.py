@@ -30,6 +30,9 @@ class SerialConfig:
     dynamixel_offsets: tuple = (0.0, 0.0, 0.0, 0.0)  # joint value at shaft angle 0 (m, m, rad, rad)
     dynamixel_max_velocity: tuple = (0.062, 0.062, 0.576, 0.576)       # m/s, m/s, rad/s, rad/s
     dynamixel_max_acceleration: tuple = (0.5, 0.5, 3.0, 3.0)            # m/s^2, m/s^2, rad/s^2, rad/s^2
+    dynamixel_homing_stops: tuple = (0.0, 0.0, -0.20944, -0.20944)    # X m, Y m, tilt B, tilt A rad at the low stops
+    dynamixel_homing_speed: tuple = (0.010, 0.1)                       # m/s (X-Y), rad/s (tilts)
+    dynamixel_homing_current_fraction: float = 0.3                     # of the current limit while homing
     dynamixel_latency_s: float = 0.008
     dynamixel_watchdog_timeout_s: float = 0.5
     dynamixel_comm_error_tolerance: int = 3
@@ -39,6 +42,7 @@ class SerialConfig:
     io_board_hx711_rate_hz: int = 80
     io_board_watchdog_timeout_s: float = 0.25
     io_board_reply_timeout_s: float = 0.02
+    io_board_min_air_pressure_pa: float = 620e3        # 90 psi: the drill and the Venturi need at least this
     io_board_comm_error_tolerance: int = 3
     z_stroke_m: float = 0.076
     z_max_speed_m_s: float = 0.010
@@ -50,14 +54,15 @@ class SerialConfig:
 
     def __post_init__(self):
         for name in ('dynamixel_servo_ids', 'dynamixel_offsets', 'dynamixel_max_velocity',
-                     'dynamixel_max_acceleration'):
+                     'dynamixel_max_acceleration', 'dynamixel_homing_stops'):
             value = tuple(getattr(self, name))
             object.__setattr__(self, name, value)
             if len(value) != len(SERVO_JOINTS):
                 raise ValueError(f'{_param(name)}: expected {len(SERVO_JOINTS)} values {SERVO_JOINTS}, got {value}')
         if len(set(self.dynamixel_servo_ids)) != len(self.dynamixel_servo_ids):
             raise ValueError(f'{_param("dynamixel_servo_ids")}: expected distinct IDs, got {self.dynamixel_servo_ids}')
-        positive = ('dynamixel_pulley_radius_m', 'dynamixel_latency_s', 'io_board_reply_timeout_s', 'z_stroke_m',
+        positive = ('dynamixel_pulley_radius_m', 'dynamixel_latency_s', 'io_board_reply_timeout_s',
+                    'io_board_min_air_pressure_pa', 'z_stroke_m',
                     'z_max_speed_m_s', 'cycle_period_s', 'reconnect_initial_s', 'open_timeout_s')
         for name in positive:
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):
@@ -65,6 +70,13 @@ class SerialConfig:
         for name in ('dynamixel_max_velocity', 'dynamixel_max_acceleration'):
             if not all(v > 0 for v in getattr(self, name)):
                 raise ValueError(f'{_param(name)}: expected values > 0, got {getattr(self, name)}')
+        object.__setattr__(self, 'dynamixel_homing_speed', tuple(self.dynamixel_homing_speed))
+        if len(self.dynamixel_homing_speed) != 2 or not all(v > 0 for v in self.dynamixel_homing_speed):
+            raise ValueError(f'{_param("dynamixel_homing_speed")}: expected 2 speeds > 0 (X-Y m/s, tilts rad/s), '
+                             f'got {self.dynamixel_homing_speed}')
+        if not 0.0 < self.dynamixel_homing_current_fraction <= 1.0:
+            raise ValueError(f'{_param("dynamixel_homing_current_fraction")}: expected (0, 1], '
+                             f'got {self.dynamixel_homing_current_fraction}')
         if self.dynamixel_tilt_gear_ratio == 0:
             raise ValueError(f'{_param("dynamixel_tilt_gear_ratio")}: expected non-zero, got 0')
         if not 0.0 <= self.dynamixel_watchdog_timeout_s <= 2.54:

@@ -16,7 +16,7 @@ from typing import Any
 
 import acme_kinematics as ak
 
-from ..backend import (Backend, BackendNotOpenError, FaultInjection, ForceSample, JointGoal,
+from ..backend import (Backend, BackendNotOpenError, DrillLimits, FaultInjection, ForceSample, JointGoal,
                        MachineState)
 from .config import SimConfig
 from .plant import SimMachine
@@ -121,8 +121,8 @@ class SimBackend(Backend):
     def set_vacuum(self, on: bool) -> None:
         self._call('set_vacuum', on)
 
-    def set_drill(self, on: bool) -> None:
-        self._call('set_drill', on)
+    def set_drill(self, on: bool, limits: DrillLimits | None = None) -> None:
+        self._call('set_drill', on, limits)
 
     def clear_faults(self) -> None:
         self._call('clear_faults')
