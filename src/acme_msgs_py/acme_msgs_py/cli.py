@@ -36,6 +36,18 @@ def version_string(package):
     return text
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: works out the version only when asked (``git describe`` costs a process)."""
+
+    def __init__(self, option_strings, package, dest=argparse.SUPPRESS, **kwargs):
+        super().__init__(option_strings, dest=dest, nargs=0, default=argparse.SUPPRESS,
+                         help="show the program's version (package version, git describe) and exit", **kwargs)
+        self.package = package
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser.exit(message=version_string(self.package) + '\n')
+
+
 def program_parser(prog, package, description, exit_codes, epilog=''):
     """An ArgumentParser with ``--version`` and the exit codes listed at the end of ``--help``.
 
@@ -56,7 +68,7 @@ def program_parser(prog, package, description, exit_codes, epilog=''):
     parser = argparse.ArgumentParser(prog=prog, description=description,
                                      epilog=(epilog.rstrip() + '\n\n' if epilog else '') + 'exit status:\n' + codes,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument('--version', action='version', version=version_string(package))
+    parser.add_argument('--version', action=_VersionAction, package=package)
     return parser
 
 

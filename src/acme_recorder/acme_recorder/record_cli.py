@@ -9,22 +9,20 @@ the cell handshake, AVC telemetry, /diagnostics, the drill_sequence action's fee
 and the job's journal records (``<ns>/journal``). On a ROS install ``ros2 bag info DIR`` and
 ``ros2 bag play DIR`` read the result (MCAP storage plugin); Foxglove opens the .mcap file.
 (``ros2 run acme_recorder record`` on a ROS install.)
-
-Exit status: 0 recorded and closed, 2 bad arguments or parameters.
 """
-import argparse
 import sys
 import threading
 import time
 
+from acme_msgs_py.cli import exits_quietly_on_closed_pipe, program_parser
+
 __all__ = ['main']
-VERSION = '0.1.0'
+EXIT_CODES = {0: 'recorded and closed (also after Ctrl-C)', 2: 'bad arguments or parameters'}
 
 
 def _parse_args(argv):
-    parser = argparse.ArgumentParser(prog='acme-record', description=__doc__.split('\n\n')[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter,
-                                     epilog='exit status: 0 recorded and closed, 2 bad arguments or parameters')
+    summary, _, epilog = __doc__.partition('\n\n')
+    parser = program_parser('acme-record', 'acme_recorder', summary, EXIT_CODES, epilog)
     parser.add_argument('-o', '--output-dir', default='runs/recordings', help='where bags go (default runs/recordings)')
     parser.add_argument('--per-job', action='store_true', help='one bag per drilling job instead of one now')
     parser.add_argument('--name', default='', help='bag directory name (default: the start time)')
@@ -33,10 +31,10 @@ def _parse_args(argv):
                         '(default $ACME_JOURNAL_DIR or ~/.local/state/acme/journal)')
     parser.add_argument('--namespace', default='/acme', help='the ACME graph namespace (default /acme)')
     parser.add_argument('--use-sim-time', action='store_true', help='stamp with the graph clock <ns>/clock (sim)')
-    parser.add_argument('--version', action='version', version=f'%(prog)s {VERSION}')
     return parser.parse_args(argv)
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-record``."""
     args = _parse_args(sys.argv[1:] if argv is None else argv)

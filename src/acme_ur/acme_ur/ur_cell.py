@@ -14,10 +14,8 @@ program below against them, through the same interfaces a real UR driver offers:
         UR   lift_acme.urp; next panel (after a fault: the cell stops, the panel is reported)
 
 ``--fault-on-second`` injects a suction seal loss on the second panel while it drills: ACME makes
-itself safe, the cell takes ACME back and stops. Exit status: 0 both panels drilled, 1 a panel
-failed (fault or hole), 2 bad input, 3 the graph or the UR did not come up.
+itself safe, the cell takes ACME back and stops.
 """
-import argparse
 import os
 import sys
 import tempfile
@@ -25,7 +23,11 @@ import threading
 import time
 from pathlib import Path
 
+from acme_msgs_py.cli import exits_quietly_on_closed_pipe, program_parser
+
 __all__ = ['main', 'UrClient', 'run_cell']
+EXIT_CODES = {0: 'both panels drilled', 1: 'a panel failed (fault or hole)', 2: 'bad input',
+              3: 'the graph or the UR did not come up'}
 
 GRIPPER_PIN = 16            # ur_msgs/SetIO PIN_TOOL_DOUT0
 
@@ -154,9 +156,8 @@ def run_cell(acme, ur, panels, job_prefix, inject_fault=None, log=print):
 
 
 def _parse_args(argv):
-    parser = argparse.ArgumentParser(prog='acme-ur-cell', description=__doc__.split('\n\n')[0],
-                                     epilog='exit status: 0 both panels drilled, 1 a panel failed, 2 bad input, '
-                                            '3 the graph or the UR did not come up')
+    summary, _, epilog = __doc__.partition('\n\n')
+    parser = program_parser('acme-ur-cell', 'acme_ur', summary, EXIT_CODES, epilog)
     parser.add_argument('--namespace', default='/acme', help='ACME graph namespace (default /acme)')
     parser.add_argument('--speed', type=float, default=7.0, help='sim real-time factor (default 7)')
     parser.add_argument('--poses', type=Path, help='poses file (default: the shipped 5 x 10 grid)')
@@ -165,10 +166,10 @@ def _parse_args(argv):
     parser.add_argument('--fault-on-second', action='store_true', help='seal loss on the second panel mid-hole')
     parser.add_argument('--journal-dir', help='journal directory (default: a fresh temporary one)')
     parser.add_argument('--log-dir', help='node output (default: a temporary directory)')
-    parser.add_argument('--version', action='version', version='%(prog)s 0.1.0')
     return parser.parse_args(argv)
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-ur-cell``."""
     args = _parse_args(sys.argv[1:] if argv is None else argv)

@@ -16,13 +16,13 @@ The robot itself is :class:`UrRobot`: programs are ``<name>.urp`` files of a kno
 runs the loaded one, which ends by itself (``robot_program_running`` goes false) or is stopped.
 Like the real dashboard server, ``play`` without power or with no program loaded fails with an answer
 saying why; ``load_program`` of an unknown file fails.
-
-exit status: 0 stopped, 2 a refused parameter.
 """
 from dataclasses import dataclass, field
 import sys
 import threading
 import time
+
+from acme_msgs_py.cli import exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['UrRobot', 'UrMock', 'DEFAULT_PROGRAMS', 'main']
 
@@ -209,19 +209,17 @@ class UrMock:
         return response
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-ur-mock``: ``acme-ur-mock [--speed S] [--ros-args ...]``."""
-    import argparse
-
     import rclpy
     from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 
     args = list(sys.argv if argv is None else argv)
-    parser = argparse.ArgumentParser(prog='acme-ur-mock', description=__doc__.split('\n\n')[0],
-                                     epilog='exit status: 0 stopped, 2 a refused parameter')
+    summary, _, epilog = __doc__.partition('\n\n')
+    parser = program_parser('acme-ur-mock', 'acme_ur', summary, {0: 'stopped', 2: 'a refused parameter'}, epilog)
     parser.add_argument('--speed', type=float, default=1.0, help='program durations divided by this (default 1)')
     parser.add_argument('--namespace', default='/', help="the UR driver's namespace (default /)")
-    parser.add_argument('--version', action='version', version='%(prog)s 0.1.0')
     ros_args = args[args.index('--ros-args'):] if '--ros-args' in args else []
     options = parser.parse_args(args[1:len(args) - len(ros_args)])
     try:
