@@ -134,6 +134,25 @@ def test_skip_unreachable_drills_the_others(client):
     assert run.result.success
 
 
+def test_a_hole_drilled_off_its_normal_is_flagged_with_the_tilt_error_the_bridge_measures(client):
+    """The program's normal leans 2 deg along x0 but the sim's panel is flat (the wrong panel, or a bad
+    placement): the plan looks perfect, the bridge measures the real tilt error at drill-on and the
+    result and the report flag the hole beyond +-0.5 deg."""
+    import acme_kinematics as ak
+    from acme_sequencer.report import format_hole_table
+
+    lean = math.radians(2.0)
+    normal = (math.sin(lean), 0.0, math.cos(lean))
+    q = ak.ipk(ak.pose_from_point_normal(GRID[12].position_m, normal))
+    leaning = HolePose('leaning', GRID[12].position_m, float(q[4]), float(q[3]), 'test', normal)
+    run = client.drill_client.drill([leaning], job_id(), placement_confirmed=True, drill_time_s=QUICK_DRILL_S)
+    assert outcomes(run) == {'leaning': Outcome.DRILLED}, run.result.message
+    assert run.result.holes[0].normality_error == pytest.approx(lean, abs=math.radians(0.05))
+    (row,) = run.rows()
+    assert row.normality_flag == 'OUT OF TOLERANCE'
+    assert 'normality OUT OF TOLERANCE' in format_hole_table([row])
+
+
 def test_clamp_force_not_reached_fails_the_hole_and_the_job_goes_on(client):
     # The pose says the panel is 8 mm higher than it is: the press ends 3 mm past that, in the air.
     x, y, _ = GRID[2].position_m

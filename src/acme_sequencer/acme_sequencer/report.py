@@ -6,7 +6,8 @@ topic, per-hole rows (:class:`HoleRow`) and the job's identity (:class:`JobInfo`
 
 For traceability (aerospace): per hole the commanded pose, the pose measured when the drill came on,
 peak and mean clamp force, drill time, whether the feed-stroke end was reached, the vibration RMS
-and AVC state when the AVC ran, and UTC wall-clock times (``-holes.csv``); per job the panel id,
+and AVC state when the AVC ran, UTC wall-clock times, and the normality error at the drill with
+holes beyond the thesis' +-0.5 deg flagged ``OUT OF TOLERANCE`` (``-holes.csv``); per job the panel id,
 program and its hash, operator, software version and configuration hash (``-job.json``, and the
 first lines of ``-holes.csv``). The plot marks the clamp threshold and the press stop, labels the
 holes, and keeps a per-hole summary panel beside the trace that stays readable for 500 holes.
