@@ -67,10 +67,13 @@ class AcmeCommander:
         Called on every cell handshake message (from the commander's spin thread).
     lost_after_s : float
         A job counts as :attr:`TaskResult.LOST` once the action server has been gone this long (wall s).
+    geometry : acme_kinematics.Geometry, optional
+        The graph's kinematic model, with which the holes' tilts become poses (default: the one
+        ``config/kinematics.yaml`` chooses).
     """
 
     def __init__(self, namespace='/acme', node_name='acme_commander', context=None, handshake_callback=None,
-                 lost_after_s=30.0):
+                 lost_after_s=30.0, geometry=None):
         from rclpy.executors import MultiThreadedExecutor
         from rclpy.node import Node
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -83,6 +86,7 @@ class AcmeCommander:
         from .action_client import LockedActionClient
 
         self.namespace = '/' + namespace.strip('/')
+        self.geometry = geometry
         self.node = Node(node_name, cli_args=graph_ros_args([], self.namespace), context=context,
                          use_global_arguments=False)
         self._action = LockedActionClient(self.node, DrillSequence, 'drill_sequence')
@@ -150,8 +154,9 @@ class AcmeCommander:
             ``panel_id``, ``operator_name``, ``allow_large``); an unknown name raises TypeError.
         """
         from acme_msgs_py.action import DrillSequence
-        from acme_msgs_py.conversions import matrix_to_pose
-        from acme_msgs_py.msg import Hole
+
+        from .poses import hole_message
+        from .validation import MachineLimits
 
         goal = DrillSequence.Goal(job_id=str(job_id), skip_unreachable=bool(skip_unreachable),
                                   placement_confirmed=bool(placement_confirmed),
@@ -162,8 +167,9 @@ class AcmeCommander:
                 raise TypeError(f'drill_holes: unknown goal field {name!r}; the goal has '
                                 f'{sorted(goal.get_fields_and_field_types())}')
             setattr(goal, name, value)
-        goal.holes = [Hole(id=h.hole_id, pose=matrix_to_pose(h.transform()), source=getattr(h, 'source', ''))
-                      for h in holes]
+        # The tilts as the graph's kinematic model reads them.
+        geometry = self.geometry or MachineLimits.from_config().geometry
+        goal.holes = [hole_message(h, geometry) for h in holes]
         with self._lock:
             if self._handle is not None and not self._job_finished():
                 raise RuntimeError('a job is still running: wait for is_task_complete() or cancel_task() first')
