@@ -26,7 +26,7 @@ from .control import ControlLoop
 from .drilling import DrillExecutor
 from .interlocks import CommandRefusedError
 from .motion import MotionExecutor
-from .referencing import run_referencing
+from .referencing import retract_z, run_referencing
 from .stamps import to_stamp
 
 __all__ = ['CommandInterfaces']
@@ -137,12 +137,11 @@ class CommandInterfaces:
         return response
 
     def _reference(self) -> tuple[bool, str]:
-        """Z retracted (a motion goal), then the backend's referencing run (hard stops); (success, message)."""
+        """Z retracted, then the backend's referencing run (hard stops); (success, message). The
+        retraction checks no limit of the other joints: their positions are what is unknown (a
+        referencing run cut short leaves a tilt at its stop, beyond the joint limit)."""
         c = self._control
-        with c.lock:
-            retract = list(c.state.joints.position)
-        retract[0] = c.interlocks.config.limits.d1_max_m
-        return run_referencing(c, lambda: self._motion.run(tuple(retract), 1.0, 0.0, None), lambda: c.active)
+        return run_referencing(c, lambda: retract_z(c), lambda: c.active)
 
     def _on_inject_fault(self, request, response):
         """Inject a fault into the simulated machine."""

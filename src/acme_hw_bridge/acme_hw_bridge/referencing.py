@@ -53,8 +53,8 @@ def run_referencing(control: ControlLoop, retract: Callable[[], tuple[bool, str]
 
 
 def retract_z(control: ControlLoop) -> tuple[bool, str]:
-    """Z fully up with every other joint held, waited for (no motion goal: used at configure, when the
-    servo positions are not known yet and no joint-limit check of theirs means anything)."""
+    """Z fully up with every other joint held, waited for: the safe reaction's goal, through no joint-limit
+    check, as the servo positions are what is not known yet."""
     c = control
     top = c.interlocks.config.limits.d1_max_m - c.interlocks.config.retracted_clearance_m
     return _drive(c, lambda state: c.interlocks.safe_reaction(state), lambda q: q[0] >= top, 'Z retracted')

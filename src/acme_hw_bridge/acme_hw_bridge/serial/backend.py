@@ -293,6 +293,13 @@ class SerialBackend(api.Backend):
             self._check_temperature_and_voltage(samples, stamp)
             if servo_goals:
                 self._bus.write_goals(servo_goals)
+            positions, velocities, efforts = [], [], []
+            for joint in self._joints:
+                sample = samples[joint.servo_id]
+                positions.append(joint.to_joint(sample.position_rad) + self._corrections[joint.servo_id])
+                velocities.append(sample.velocity_rad_s * joint.scale)
+                efforts.append(sample.torque_n_m / joint.scale)
+            self._step_homing(positions, stamp)     # its current-limit writes fail like any transaction
         except DynamixelCommError as error:
             self._transaction_failed(link, str(error))
             return
@@ -301,13 +308,6 @@ class SerialBackend(api.Backend):
             return
         link.tolerance.success()
         link.last_success_s = stamp
-        positions, velocities, efforts = [], [], []
-        for joint in self._joints:
-            sample = samples[joint.servo_id]
-            positions.append(joint.to_joint(sample.position_rad) + self._corrections[joint.servo_id])
-            velocities.append(sample.velocity_rad_s * joint.scale)
-            efforts.append(sample.torque_n_m / joint.scale)
-        self._step_homing(positions, stamp)
         with self._lock:
             self._servo_measured = (tuple(positions), tuple(velocities), tuple(efforts), stamp)
             link.stale = False
