@@ -3,13 +3,13 @@
 SHELL := /bin/bash
 VENV := .venv
 PY := $(VENV)/bin/python
-PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc
+PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_hmi
 INTERFACE_SOURCES := $(wildcard src/acme_msgs_py/msg/*.msg src/acme_msgs_py/srv/*.srv \
 	src/acme_msgs_py/action/*.action src/acme_msgs_py/acme_msgs_py/*.py) \
 	src/acme_msgs_py/CMakeLists.txt src/acme_msgs_py/package.xml $(wildcard config/*.yaml)
 ABS_VENV = $(abspath $(VENV))
 
-.PHONY: env interfaces demo test bench clean
+.PHONY: env interfaces browser demo test bench clean
 
 env: $(VENV)/.installed $(VENV)/.interfaces
 
@@ -37,7 +37,14 @@ interfaces: $(VENV)/.interfaces
 demo: env
 	$(VENV)/bin/acme-cell
 
-test: env
+# The operator panel's browser tests drive Debian's chromium through its chromedriver (nothing downloaded at run time).
+browser:
+	@if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then \
+		echo 'installing chromium and chromium-driver (apt-get) for the panel tests'; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver; \
+	fi
+
+test: env browser
 	$(PY) -m pytest tests
 
 bench: env

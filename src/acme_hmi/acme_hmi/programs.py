@@ -1,0 +1,154 @@
+"""Drilling programs for the panel (pure): the programs folder, safe uploads, and the job preview.
+
+The preview is the drill command's own check (``acme-drill --dry-run``): the poses file parsed by
+:mod:`acme_sequencer.poses`, every pose checked against the joint limits by the kinematics core and
+the job planned by :func:`acme_sequencer.job.plan_job` (order and cycle estimate), so the panel
+refuses exactly what ``acme-drill`` refuses, with the same messages. Errors come back with the line
+and the field they name.
+"""
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import acme_kinematics as ak
+from acme_sequencer.drill_cli import default_job_id
+from acme_sequencer.job import UnreachableHolesError, plan_job
+from acme_sequencer.poses import PosesFileError, WorkspaceBox, parse_poses
+
+from .access import UploadError, check_upload, sanitise_file_name
+
+__all__ = ['JobPreview', 'ProgramFolder', 'preview_job', 'error_location']
+
+_LOCATION = re.compile(r'^(?P<file>.*?):(?P<line>\d+): (?:field (?P<field>[\w ]+?): )?')
+
+
+def error_location(message):
+    """(line, field) named by a poses-file message (None where it names none)."""
+    match = _LOCATION.match(message)
+    if not match:
+        return None, None
+    return int(match['line']), match['field']
+
+
+@dataclass
+class JobPreview:
+    """A program checked and planned, or the reason it cannot run (JSON-ready via :meth:`as_dict`)."""
+
+    name: str
+    ok: bool
+    job_id: str = ''
+    holes: list = field(default_factory=list)      # {'id', 'x_mm', 'y_mm', 'z_mm', 'a_deg', 'b_deg', 'line'}
+    order: list = field(default_factory=list)      # indices into holes, drilling order
+    estimate_s: float = 0.0                        # drilling time of the whole job
+    per_hole_s: float = 0.0                        # mean cycle per hole
+    errors: list = field(default_factory=list)     # {'message', 'line', 'field'}
+    workspace_mm: dict = None                      # {'x': [low, high], 'y': [low, high]}: the TCP's reach
+    poses: list = field(default_factory=list, repr=False)   # HolePose, for the goal
+
+    def as_dict(self):
+        return {'name': self.name, 'ok': self.ok, 'job_id': self.job_id, 'holes': self.holes, 'order': self.order,
+                'estimate_s': self.estimate_s, 'per_hole_s': self.per_hole_s, 'errors': self.errors,
+                'workspace_mm': self.workspace_mm}
+
+
+def _error(message, line=None, field_name=None):
+    found_line, found_field = error_location(message)
+    return {'message': message, 'line': line or found_line, 'field': field_name or found_field}
+
+
+def preview_job(data, name, settings, limits, job_id, skip_unreachable=False):
+    """Check and plan a program like ``acme-drill --dry-run`` (no ROS, nothing moves).
+
+    Parameters
+    ----------
+    data : bytes or str
+        The poses file's content.
+    name : str
+        The name messages use for it.
+    settings : SequencerSettings
+    limits : acme_kinematics.JointLimits
+    job_id : str
+
+    Returns
+    -------
+    JobPreview
+    """
+    box = WorkspaceBox.from_limits(limits)
+    workspace = {'x': [box.low_m[0] * 1e3, box.high_m[0] * 1e3], 'y': [box.low_m[1] * 1e3, box.high_m[1] * 1e3]}
+    try:
+        poses = parse_poses(data, name, box, csv_form=name.lower().endswith('.csv') or None)
+    except PosesFileError as error:
+        return JobPreview(name, False, errors=[_error(str(error))], workspace_mm=workspace)
+    matrices = np.array([hole.transform() for hole in poses])
+    q, reaches = ak.reachability(matrices, limits)
+    pose_rows = np.array([[*hole.position_m, hole.tilt_a_rad, hole.tilt_b_rad] for hole in poses])
+    holes = [{'id': hole.hole_id, 'x_mm': row[0] * 1e3, 'y_mm': row[1] * 1e3, 'z_mm': row[2] * 1e3,
+              'a_deg': float(np.degrees(row[3])), 'b_deg': float(np.degrees(row[4])),
+              'line': int(hole.source.rsplit(':', 1)[1])} for hole, row in zip(poses, pose_rows)]
+    try:
+        plan = plan_job([hole.hole_id for hole in poses], pose_rows, q, reaches, settings, ak.HOME_Q,
+                        None, skip_unreachable)
+    except UnreachableHolesError as error:
+        errors = [_error(f'{poses[index].source}: {message}', line=holes[index]['line'], field_name='pose')
+                  for index, _, message in error.unreachable]
+        return JobPreview(name, False, job_id, holes, errors=errors, workspace_mm=workspace)
+    except ValueError as error:
+        return JobPreview(name, False, job_id, holes, errors=[_error(f'{name}: {error}')], workspace_mm=workspace)
+    per_hole = plan.estimate.per_hole_s
+    return JobPreview(name, True, job_id, holes, [int(i) for i in plan.order], plan.estimate.total_s,
+                      float(per_hole.mean()) if len(per_hole) else 0.0, workspace_mm=workspace, poses=poses)
+
+
+class ProgramFolder:
+    """The configured folder of drilling programs; uploads land in its ``uploads/`` sub-folder.
+
+    Parameters
+    ----------
+    root : Path
+        Programs: ``*.txt`` and ``*.csv`` here (read-only for the panel) and in ``root/uploads``.
+    upload_dir : Path
+        Where uploads are stored (created on the first upload).
+    max_bytes : int
+        Largest upload accepted.
+    """
+
+    SUFFIXES = ('.txt', '.csv')
+
+    def __init__(self, root, upload_dir, max_bytes):
+        self.root = Path(root)
+        self.upload_dir = Path(upload_dir)
+        self.max_bytes = int(max_bytes)
+
+    def names(self):
+        """Program names, shipped first then uploads (``uploads/<name>``)."""
+        def listed(folder, prefix=''):
+            if not folder.is_dir():
+                return []
+            return sorted(prefix + p.name for p in folder.iterdir() if p.is_file() and p.suffix.lower() in self.SUFFIXES)
+        return listed(self.root) + listed(self.upload_dir, 'uploads/')
+
+    def path(self, name):
+        """The file of program ``name`` (one of :meth:`names`; anything else is refused)."""
+        if name not in self.names():
+            raise UploadError(f'no program {name!r} in {self.root}')
+        if name.startswith('uploads/'):
+            return self.upload_dir / name.split('/', 1)[1]
+        return self.root / name
+
+    def store(self, name, data):
+        """Store an upload under a sanitised name; returns its program name. Refuses binaries and large files."""
+        safe = sanitise_file_name(name, self.SUFFIXES)
+        check_upload(data, self.max_bytes)
+        self.upload_dir.mkdir(parents=True, exist_ok=True)
+        target = self.upload_dir / safe
+        temporary = target.with_name(f'.{safe}.part')
+        temporary.write_bytes(data)
+        temporary.replace(target)
+        return f'uploads/{safe}'
+
+    def preview(self, name, settings, limits, skip_unreachable=False):
+        """:func:`preview_job` of a program of the folder."""
+        path = self.path(name)
+        return preview_job(path.read_bytes(), name, settings, limits, default_job_id(path), skip_unreachable)

@@ -1,0 +1,325 @@
+"""The panel's web server (Starlette on uvicorn): the page, its live WebSocket and the file routes.
+
+- ``/`` and ``/static/*``: the web application, every asset from this package (nothing external).
+- ``/ws?client=ID&name=NAME``: one WebSocket per tab. The server pushes the machine state at
+  ``push_rate_hz``, the hole list, the job preview and the command log when they change, and answers
+  the tab's commands (``{"type": "command", "id", "command", "args"}`` -> ``{"type": "reply", ...}``).
+  A jog runs while the tab keeps sending ``jog_alive``; silence for ``jog_deadman_s``, a closed
+  socket or a ``jog_stop`` ends it.
+- ``PUT /api/upload?client=ID&name=FILE``: a poses file as the raw body (capped, text only, name
+  sanitised), stored in the uploads folder and previewed.
+- ``GET /api/reports`` and ``/reports/FILE``: the History screen's run reports.
+- With an access token (``--host`` for the cell network), every request needs it: ``?token=`` once
+  (the page then keeps it in a same-site cookie) or the ``X-ACME-Token`` header.
+"""
+import asyncio
+import hmac
+import json
+import re
+import time
+from dataclasses import dataclass
+from http.cookies import SimpleCookie
+from pathlib import Path
+from urllib.parse import parse_qs
+
+import anyio
+from starlette.applications import Starlette
+from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, RedirectResponse
+from starlette.routing import Mount, Route, WebSocketRoute
+from starlette.staticfiles import StaticFiles
+from starlette.websockets import WebSocketDisconnect
+
+from .access import AccessError, UploadError
+
+__all__ = ['PanelConfig', 'create_app']
+
+STATIC_DIR = Path(__file__).resolve().parent / 'static'
+_TOKEN_COOKIE = 'acme_hmi_token'
+_REPORT_NAME = re.compile(r'^[A-Za-z0-9_.:\-]+-(holes\.csv|trace\.csv|trace\.png)$')
+
+
+@dataclass
+class PanelConfig:
+    """The server's settings (config/hmi.yaml and the command line)."""
+
+    push_rate_hz: float = 15.0
+    jog_deadman_s: float = 0.5
+    token: str = ''
+    default_speed_scale: float = 0.25
+
+
+class TokenGate:
+    """ASGI middleware: with a token set, HTTP and WebSocket requests without it get 403."""
+
+    def __init__(self, app, token):
+        self.app = app
+        self.token = token.encode()
+
+    async def __call__(self, scope, receive, send):
+        if scope['type'] not in ('http', 'websocket') or not self.token or self._allowed(scope):
+            return await self.app(scope, receive, send)
+        if scope['type'] == 'websocket':
+            await send({'type': 'websocket.close', 'code': 4403})
+            return
+        response = PlainTextResponse('access token required (open the URL the panel printed)', status_code=403)
+        await response(scope, receive, send)
+
+    def _allowed(self, scope):
+        headers = {k.decode('latin-1').lower(): v.decode('latin-1') for k, v in scope.get('headers', [])}
+        offered = [headers.get('x-acme-token', '')]
+        offered += parse_qs(scope.get('query_string', b'').decode()).get('token', [])
+        cookie = SimpleCookie(headers.get('cookie', ''))
+        if _TOKEN_COOKIE in cookie:
+            offered.append(cookie[_TOKEN_COOKIE].value)
+        return any(hmac.compare_digest(value.encode(), self.token) for value in offered if value)
+
+
+class Panel:
+    """The server's state: the selected program's preview, the jog dead-man, the connections."""
+
+    def __init__(self, link, desk, log, programs, settings, limits, config):
+        self.link, self.desk, self.log, self.programs = link, desk, log, programs
+        self.settings, self.limits, self.config = settings, limits, config
+        self.preview = None
+        self.preview_version = 0
+        self.job_options = {'clamp_force_n': 0.0, 'drill_time_s': 0.0}
+        self.jog_owner = None           # connection id of the tab that jogs
+        self.jog_alive_at = 0.0
+
+    # --- commands -----------------------------------------------------------------------------------------
+
+    def run_command(self, client_id, connection, command, args):
+        """Check access, run, log; returns (ok, message). Runs in a worker thread (commands may block)."""
+        who, role = self.desk.name(client_id), self.desk.view(client_id)['role']
+        try:
+            self.desk.check(client_id, command)
+            handler = getattr(self, f'_do_{command}', None)
+            if handler is None:
+                raise AccessError(f'unknown command {command!r}')
+            ok, message = handler(client_id, connection, **args)
+        except (AccessError, UploadError, TypeError, ValueError) as error:
+            ok, message = False, str(error)
+        if command != 'jog_alive':
+            shown = {k: v for k, v in args.items() if k != 'pin'}
+            self.log.record(who, role, command, ok, message, shown)
+        return ok, message
+
+    def _do_stop_all(self, client_id, connection):
+        self.jog_owner = None
+        return self.link.stop_all()
+
+    def _do_take_control(self, client_id, connection):
+        previous = self.desk.take_control(client_id)
+        if previous and previous != client_id:
+            return True, f'control taken over from {self.desk.name(previous)}'
+        return True, 'in control'
+
+    def _do_release_control(self, client_id, connection):
+        self.desk.release_control(client_id)
+        return True, 'control released'
+
+    def _do_login(self, client_id, connection, pin=''):
+        self.desk.login(client_id, pin)
+        return True, 'engineer'
+
+    def _do_logout(self, client_id, connection):
+        self.desk.logout(client_id)
+        return True, 'operator'
+
+    def _do_select_program(self, client_id, connection, name='', skip_unreachable=False):
+        self.set_preview(self.programs.preview(name, self.settings, self.limits, bool(skip_unreachable)))
+        return self.preview.ok, self._preview_summary()
+
+    def set_preview(self, preview):
+        self.preview = preview
+        self.preview_version += 1
+
+    def _preview_summary(self):
+        preview = self.preview
+        if not preview.ok:
+            return f'{preview.name}: {len(preview.errors)} error(s): {preview.errors[0]["message"]}'
+        return (f'{preview.name}: {len(preview.holes)} holes, {len(preview.order)} to drill, '
+                f'~{preview.estimate_s:.0f} s ({preview.per_hole_s:.1f} s per hole)')
+
+    def _do_settings(self, client_id, connection, clamp_force_n=0.0, drill_time_s=0.0):
+        clamp_force_n, drill_time_s = float(clamp_force_n), float(drill_time_s)
+        if clamp_force_n < 0 or drill_time_s < 0:
+            raise ValueError('settings: clamp force and drill time must be >= 0 (0 = the sequencer\'s default)')
+        self.job_options = {'clamp_force_n': clamp_force_n, 'drill_time_s': drill_time_s}
+        return True, f'clamp force {clamp_force_n:g} N, drill time {drill_time_s:g} s (0 = default)'
+
+    def _do_start(self, client_id, connection, panel_id=''):
+        from acme_sequencer.journal import job_id_from_text
+        if self.preview is None:
+            return False, 'choose a program first'
+        panel_id = job_id_from_text(panel_id.strip()) if panel_id.strip() else ''
+        return self.link.start_job(self.preview, panel_id, **self.job_options)
+
+    def _do_confirm_placement(self, client_id, connection):
+        return self.link.confirm_placement()
+
+    def _do_cancel(self, client_id, connection):
+        return self.link.cancel()
+
+    def _do_release(self, client_id, connection):
+        return self.link.release()
+
+    def _do_home(self, client_id, connection):
+        return self.link.home()
+
+    def _do_jog_start(self, client_id, connection, axis='', direction=1, speed_scale=None):
+        speed = self.config.default_speed_scale if speed_scale is None else float(speed_scale)
+        ok, message = self.link.jog_start(axis, int(direction), speed)
+        if ok:
+            self.jog_owner, self.jog_alive_at = connection, time.monotonic()
+        return ok, message
+
+    def _do_jog_alive(self, client_id, connection):
+        if self.jog_owner == connection:
+            self.jog_alive_at = time.monotonic()
+        return True, ''
+
+    def _do_jog_stop(self, client_id, connection):
+        self.jog_owner = None
+        return self.link.jog_stop()
+
+    def jog_watchdog(self, connection, closed=False):
+        """End the jog of ``connection`` if it closed or went silent (the dead-man); logged."""
+        if self.jog_owner != connection:
+            return
+        silent = time.monotonic() - self.jog_alive_at > self.config.jog_deadman_s
+        if closed or silent:
+            self.jog_owner = None
+            ok, message = self.link.jog_stop()
+            reason = 'connection closed' if closed else f'no jog_alive for {self.config.jog_deadman_s:g} s'
+            self.log.record('server', 'dead-man', 'jog_stop', ok, f'{reason}: {message}')
+
+
+def create_app(link, desk, log, programs, settings, limits, config):
+    """The Starlette application of the panel (see the module docstring)."""
+    panel = Panel(link, desk, log, programs, settings, limits, config)
+    connections = iter(range(1, 1 << 62))
+
+    async def index(request):
+        response = FileResponse(STATIC_DIR / 'index.html', headers={'Cache-Control': 'no-cache'})
+        token = request.query_params.get('token')
+        if token:
+            response.set_cookie(_TOKEN_COOKIE, token, httponly=True, samesite='strict')
+        return response
+
+    async def websocket(ws):
+        client_id = ws.query_params.get('client', '')[:64]
+        if not client_id:
+            await ws.close(code=4400)
+            return
+        await ws.accept()
+        connection = next(connections)
+        desk.connect(client_id, ws.query_params.get('name', '')[:32])
+        sent = {'holes': -1, 'preview': -1, 'log': -1}
+
+        async def push():
+            period = 1.0 / config.push_rate_hz
+            while True:
+                started = time.monotonic()
+                panel.jog_watchdog(connection)
+                state = link.snapshot()
+                state.update(type='state', access=desk.view(client_id), options=panel.job_options,
+                             programs=programs.names(), server_time=time.time())
+                await ws.send_text(json.dumps(state))
+                if link.job.version != sent['holes']:
+                    holes = link.job.holes()
+                    sent['holes'] = holes['version']
+                    await ws.send_text(json.dumps({'type': 'holes', **holes}))
+                if panel.preview_version != sent['preview'] and panel.preview is not None:
+                    sent['preview'] = panel.preview_version
+                    await ws.send_text(json.dumps({'type': 'preview', **panel.preview.as_dict()}))
+                if log.version != sent['log']:
+                    sent['log'] = log.version
+                    await ws.send_text(json.dumps({'type': 'log', 'entries': log.recent(30)}))
+                await asyncio.sleep(max(period - (time.monotonic() - started), 0.005))
+
+        async def answer(message):
+            ok, text = await anyio.to_thread.run_sync(
+                panel.run_command, client_id, connection, str(message.get('command', '')),
+                dict(message.get('args') or {}))
+            if message.get('command') != 'jog_alive':
+                await ws.send_text(json.dumps({'type': 'reply', 'id': message.get('id'), 'ok': ok, 'message': text}))
+
+        pusher = asyncio.create_task(push())
+        tasks = set()
+        try:
+            while True:
+                message = json.loads(await ws.receive_text())
+                task = asyncio.create_task(answer(message))
+                tasks.add(task)
+                task.add_done_callback(tasks.discard)
+        except (WebSocketDisconnect, json.JSONDecodeError, RuntimeError):
+            pass
+        finally:
+            pusher.cancel()
+            await anyio.to_thread.run_sync(panel.jog_watchdog, connection, True)
+            desk.disconnect(client_id)
+
+    async def upload(request):
+        client_id = request.query_params.get('client', '')
+        try:
+            desk.check(client_id, 'upload')
+            data = await _read_capped(request, programs.max_bytes)
+            name = programs.store(request.query_params.get('name', ''), data)
+        except (AccessError, UploadError) as error:
+            log.record(desk.name(client_id), desk.view(client_id)['role'], 'upload', False, str(error))
+            return JSONResponse({'ok': False, 'message': str(error)}, status_code=400)
+        preview = await anyio.to_thread.run_sync(programs.preview, name, settings, limits)
+        panel.set_preview(preview)
+        message = panel._preview_summary()
+        log.record(desk.name(client_id), desk.view(client_id)['role'], 'upload', True, message, {'name': name})
+        return JSONResponse({'ok': preview.ok, 'message': message, 'name': name})
+
+    async def reports(request):
+        return JSONResponse(list_reports(link.report_dir))
+
+    async def report_file(request):
+        name = request.path_params['name']
+        path = Path(link.report_dir) / name
+        if not _REPORT_NAME.match(name) or not path.is_file():
+            return PlainTextResponse('no such report', status_code=404)
+        return FileResponse(path, filename=name)
+
+    async def favicon(request):
+        return RedirectResponse('/static/icon.svg')
+
+    routes = [Route('/', index), Route('/favicon.ico', favicon), WebSocketRoute('/ws', websocket),
+              Route('/api/upload', upload, methods=['PUT']), Route('/api/reports', reports),
+              Route('/reports/{name}', report_file), Mount('/static', StaticFiles(directory=STATIC_DIR), name='static')]
+    app = Starlette(routes=routes)
+    app.state.panel = panel
+    return TokenGate(app, config.token)
+
+
+async def _read_capped(request, max_bytes):
+    """The request body, refused (UploadError) as soon as it passes ``max_bytes``."""
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > max_bytes:
+            raise UploadError(f'more than {max_bytes} bytes: uploads are limited to {max_bytes} bytes')
+        chunks.append(chunk)
+    return b''.join(chunks)
+
+
+def list_reports(report_dir):
+    """Run reports in ``report_dir``, newest first: ``[{'stem', 'files', 'modified'}]``."""
+    folder = Path(report_dir)
+    if not folder.is_dir():
+        return []
+    runs = {}
+    for path in folder.iterdir():
+        match = _REPORT_NAME.match(path.name)
+        if match and path.is_file():
+            stem = path.name[:-len(match[1]) - 1]
+            entry = runs.setdefault(stem, {'stem': stem, 'files': [], 'modified': 0.0})
+            entry['files'].append(path.name)
+            entry['modified'] = max(entry['modified'], path.stat().st_mtime)
+    for entry in runs.values():
+        entry['files'].sort()
+    return sorted(runs.values(), key=lambda e: e['modified'], reverse=True)
