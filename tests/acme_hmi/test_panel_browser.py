@@ -31,23 +31,6 @@ pytestmark = [pytest.mark.timeout(120),
                                  reason='needs /usr/bin/chromium and /usr/bin/chromedriver (make test installs them)')]
 
 
-def start_panel(namespace, workdir, port=0):
-    """An ``acme-hmi`` process (output appended to workdir/hmi.log); returns (process, url) once it printed its URL."""
-    log_path = workdir / 'hmi.log'
-    start = log_path.stat().st_size if log_path.exists() else 0
-    with open(log_path, 'ab') as log:
-        process = subprocess.Popen([sys.executable, '-m', 'acme_hmi.hmi_node', '--namespace', namespace,
-                                    '--port', str(port), '--config', str(workdir / 'hmi.yaml')],
-                                   stdout=log, stderr=subprocess.STDOUT, cwd=workdir)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and process.poll() is None:
-        match = re.search(r'panel of \S+ at (http://\S+)', log_path.read_text()[start:])
-        if match:
-            return process, match[1]
-        time.sleep(0.1)
-    raise AssertionError(f'acme-hmi printed no URL: {log_path.read_text()[start:]}')
-
-
 def stop(process):
     if process.poll() is None:
         process.terminate()
@@ -60,7 +43,7 @@ def stop(process):
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory):
-    """A sim graph and the panel: {'url', 'port', 'namespace', 'workdir', 'panel' (the process)}."""
+    """A sim graph and its panel: {'url', 'port', 'graph', 'restart_panel'}."""
     workdir = tmp_path_factory.mktemp('hmi')
     programs = workdir / 'programs'
     programs.mkdir()
@@ -70,15 +53,15 @@ def cell(tmp_path_factory):
     (programs / f'grid_first_{JOB_HOLES}.txt').write_text('\n'.join(header + rows[:JOB_HOLES]) + '\n')
     shutil.copy(SAMPLES / 'grid_5x10.txt', programs)
     (workdir / 'hmi.yaml').write_text(
-        'hmi:\n  programs_dir: programs\n  upload_dir: uploads\n  report_dir: runs\n'
-        '  command_log: runs/commands.jsonl\n  engineer_pin: "2468"\n')
+        f'hmi:\n  programs_dir: {programs}\n  upload_dir: {workdir}/uploads\n  report_dir: {workdir}/runs\n'
+        f'  command_log: {workdir}/runs/commands.jsonl\n  engineer_pin: "2468"\n')
     namespace = f'/acme_h{uuid.uuid4().hex[:6]}'
     graph = GraphProcesses(namespace, SIM_SPEED, str(workdir / 'journal'), log_dir=str(workdir)).start()
-    panel, url = start_panel(namespace, workdir)
-    state = {'url': url, 'port': int(url.rsplit(':', 1)[1].split('/')[0]), 'namespace': namespace,
-             'workdir': workdir, 'panel': panel}
-    yield state
-    stop(state['panel'])
+    panel_args = ('--config', str(workdir / 'hmi.yaml'), '--port', '0')
+    url = graph.start_panel(*panel_args)          # what acme-cell --hmi does
+    port = int(url.rsplit(':', 1)[1].split('/')[0])
+    yield {'url': url, 'port': port, 'graph': graph,
+           'restart_panel': lambda: graph.start_panel(*panel_args[:2], '--port', str(port))}
     graph.stop()
 
 
@@ -283,10 +266,10 @@ def test_stop_all_from_the_page_halts_the_drill_and_retracts(browser):
 
 def test_the_page_reconnects_by_itself_after_the_server_restarts(browser, cell):
     browser.execute_script('window.__sameDocument = true')
-    stop(cell['panel'])
+    stop(cell['graph'].processes.pop('hmi'))
     wait(browser, lambda d: d.find_element('id', 'stale-banner').is_displayed(), 30, 'stale data not shown')
     assert browser.find_element('id', 'live').text in ('STALE', 'OFFLINE')
-    cell['panel'], _ = start_panel(cell['namespace'], cell['workdir'], cell['port'])
+    cell['restart_panel']()
     wait(browser, lambda d: d.find_element('id', 'live').text == 'LIVE', 60, 'the page did not reconnect')
     assert browser.execute_script('return window.__sameDocument === true')      # no reload: the same page
     assert not browser.find_element('id', 'stale-banner').is_displayed()

@@ -9,9 +9,13 @@ writes the run report, stops the graph (Ctrl-C cancels the job safely first).
 
 Two graphs side by side: ``acme-cell --namespace /acme2`` (same domain, separate names and clocks) or
 ``--domain 7`` (another ROS domain). This is what ``make demo`` runs.
+
+``acme-cell --hmi`` starts the graph and the operator panel (``acme-hmi``, package acme_hmi) and prints
+the panel's URL; the jobs then come from the panel (placement confirmed there) until Ctrl-C.
 """
 import argparse
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -74,6 +78,22 @@ class GraphProcesses:
         if self.journal_dir:
             params['journal_dir'] = self.journal_dir
         self._spawn('sequencer', 'acme_sequencer.sequencer_node', 'sequencer.yaml', params)
+
+    def start_panel(self, *panel_args, timeout_s=60.0):
+        """Start the operator panel of this graph (``acme-hmi`` with ``panel_args``); returns the URL it prints."""
+        log_path = Path(self.log_dir or tempfile.mkdtemp(prefix='acme-hmi-')) / 'hmi.log'
+        start = log_path.stat().st_size if log_path.exists() else 0
+        with open(log_path, 'ab') as output:
+            self.processes['hmi'] = subprocess.Popen(
+                [sys.executable, '-m', 'acme_hmi.hmi_node', '--namespace', self.namespace, *panel_args], env=self.env,
+                stdout=output, stderr=subprocess.STDOUT, start_new_session=True)
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and self.processes['hmi'].poll() is None:
+            match = re.search(r' at (http://\S+)', log_path.read_text(errors='replace')[start:])
+            if match:
+                return match[1]
+            time.sleep(0.1)
+        raise RuntimeError(f'the operator panel did not start; see {log_path}')
 
     def kill(self, name):
         """SIGKILL one node (a crash), and reap it."""
@@ -165,6 +185,8 @@ def _parse_args(argv):
     parser.add_argument('--report-dir', type=Path, default=Path('runs'), help='run report directory (default runs/)')
     parser.add_argument('--log-dir', help='node output to files here (default: a temporary directory)')
     parser.add_argument('--no-progress', action='store_true')
+    parser.add_argument('--hmi', action='store_true', help='start the operator panel and print its URL; jobs come '
+                        'from the panel until Ctrl-C (no automatic job)')
     return parser.parse_args(argv)
 
 
@@ -202,6 +224,8 @@ def main(argv=None):
     print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics and sequencer in {graph.namespace} '
           f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in {log_dir}')
     graph.start()
+    if args.hmi:
+        return _serve_panel(graph, args.report_dir)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     client = DrillClient(graph.namespace, node_name='cell')
     try:
@@ -224,6 +248,22 @@ def main(argv=None):
     finally:
         client.close()
         rclpy.try_shutdown()
+        graph.stop()
+
+
+def _serve_panel(graph, report_dir):
+    """``--hmi``: the graph and its operator panel until Ctrl-C."""
+    try:
+        url = graph.start_panel('--report-dir', str(report_dir))
+        print(f'acme-cell: operator panel at {url} (run jobs from it; Ctrl-C stops the cell)', flush=True)
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        return 0
+    except RuntimeError as error:
+        print(f'acme-cell: {error}', file=sys.stderr)
+        return 3
+    finally:
         graph.stop()
 
 
