@@ -17,18 +17,18 @@ from pathlib import Path
 
 import pytest
 
+from acme_hmi.browser import available, open_browser
 from acme_sequencer.cell import GraphProcesses
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = ROOT / 'samples'
 SCREENSHOTS = ROOT / 'docs' / 'img'
-CHROMIUM, CHROMEDRIVER = Path('/usr/bin/chromium'), Path('/usr/bin/chromedriver')
 SIM_SPEED = float(os.environ.get('ACME_TEST_SIM_SPEED', '10'))
 JOB_HOLES = 4           # the first holes of the sample grid: a whole job in seconds at sim x10
 
 pytestmark = [pytest.mark.timeout(120),
-              pytest.mark.skipif(not (CHROMIUM.exists() and CHROMEDRIVER.exists()),
-                                 reason='needs /usr/bin/chromium and /usr/bin/chromedriver (make test installs them)')]
+              pytest.mark.skipif(not available(), reason='needs /usr/bin/chromium and /usr/bin/chromedriver '
+                                 '(make test installs them)')]
 
 
 def stop(process):
@@ -67,20 +67,7 @@ def cell(tmp_path_factory):
 
 @pytest.fixture(scope='module')
 def browser(cell):
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    options = webdriver.ChromeOptions()
-    options.binary_location = str(CHROMIUM)
-    for argument in ('--headless=new', '--no-sandbox', '--disable-dev-shm-usage', '--window-size=800,480',
-                     '--disable-gpu', '--no-first-run', '--disable-background-networking',
-                     '--disable-component-update', '--disable-sync', '--disable-default-apps'):
-        options.add_argument(argument)
-    options.set_capability('goog:loggingPrefs', {'browser': 'ALL', 'performance': 'ALL'})
-    driver = webdriver.Chrome(options=options, service=Service(str(CHROMEDRIVER)))
-    driver.execute_cdp_cmd('Emulation.setDeviceMetricsOverride',
-                           {'width': 800, 'height': 480, 'deviceScaleFactor': 1, 'mobile': False})
-    driver.get(cell['url'])
+    driver = open_browser(cell['url'])
     yield driver
     driver.quit()
 
