@@ -4,10 +4,10 @@ from pathlib import Path
 
 import pytest
 
-import acme_kinematics as ak
 from acme_hmi.access import AccessError, CommandLog, ControlDesk, UploadError, check_upload, sanitise_file_name
 from acme_hmi.programs import ProgramFolder, error_location, preview_job
 from acme_sequencer.settings import SequencerSettings
+from acme_sequencer.validation import JobRequest, MachineLimits
 
 SAMPLES = Path(__file__).resolve().parents[2] / 'samples'
 
@@ -95,16 +95,20 @@ def test_program_folder_stores_uploads_under_safe_names_and_lists_only_its_progr
 
 
 def test_preview_refuses_what_acme_drill_refuses_naming_line_and_field():
-    settings, limits = SequencerSettings(), ak.JointLimits()
+    settings, limits = SequencerSettings(), MachineLimits()
     bad = preview_job((SAMPLES / 'bad' / 'not_a_number.txt').read_bytes(), 'not_a_number.txt', settings, limits, 'j')
     assert not bad.ok and (bad.errors[0]['line'], bad.errors[0]['field']) == (2, 'Y')
     unreachable = preview_job((SAMPLES / 'bad' / 'unreachable.txt').read_bytes(), 'unreachable.txt', settings, limits,
                               'j')
     assert not unreachable.ok and len(unreachable.errors) == 1
-    assert unreachable.errors[0]['line'] == 3 and 'X' in unreachable.errors[0]['message']
-    good = preview_job((SAMPLES / 'grid_5x10.txt').read_bytes(), 'grid_5x10.txt', settings, limits, 'j')
+    assert (unreachable.errors[0]['line'], unreachable.errors[0]['field']) == (3, 'X Y Z A B')
+    assert 'hole \'B\'' in unreachable.errors[0]['message']
+    grid = (SAMPLES / 'grid_5x10.txt').read_bytes()
+    good = preview_job(grid, 'grid_5x10.txt', settings, limits, 'j')
     assert good.ok and len(good.holes) == 50 and sorted(good.order) == list(range(50))
     assert good.estimate_s > 0 and good.holes[0]['id'] == 'R1C01' and good.holes[0]['x_mm'] == pytest.approx(181.9)
+    too_long = preview_job(grid, 'grid_5x10.txt', settings, limits, 'j', JobRequest(drill_time_s=40.0))
+    assert not too_long.ok and too_long.errors[0]['field'].startswith('drill_time')
 
 
 def test_error_location_reads_the_poses_file_messages():

@@ -224,9 +224,9 @@ def test_stop_all_from_the_page_halts_the_drill_and_retracts(browser):
     take_control(browser)
     show(browser, 'jog')
     browser.find_element('id', 'opt-drill').clear()
-    browser.find_element('id', 'opt-drill').send_keys('30')      # a long hole: stop all lands while it drills
+    browser.find_element('id', 'opt-drill').send_keys('20')      # a long hole: stop all lands while it drills
     click(browser, 'save-settings')
-    wait(browser, lambda d: state(d)['options']['drill_time_s'] == 30)
+    wait(browser, lambda d: state(d)['options']['drill_time_s'] == 20)
     show(browser, 'job')
     wait(browser, lambda d: d.find_elements('css selector', f'#programs button[data-name="grid_first_{JOB_HOLES}.txt"]'))[0].click()
     browser.find_element('id', 'panel-id').clear()

@@ -101,7 +101,8 @@ def _serve(args, settings, listener, host, port, token, pin):
     import uvicorn
     from rclpy.signals import SignalHandlerOptions
 
-    from acme_sequencer.drill_cli import _configured_limits, _settings
+    from acme_sequencer.drill_cli import _settings
+    from acme_sequencer.validation import MachineLimits
 
     from .access import CommandLog, ControlDesk
     from .graph_link import GraphLink
@@ -111,12 +112,13 @@ def _serve(args, settings, listener, host, port, token, pin):
     report_dir = args.report_dir or Path(settings['report_dir'])
     programs = ProgramFolder(args.programs_dir or settings['programs_dir'], settings['upload_dir'],
                              settings['upload_max_bytes'])
+    limits = MachineLimits.from_config()
     rclpy.init(args=None, signal_handler_options=SignalHandlerOptions.NO)
-    link = GraphLink(args.namespace, _configured_limits(), report_dir, settings['stale_after_s'])
+    link = GraphLink(args.namespace, limits.joints, report_dir, settings['stale_after_s'])
     try:
         config = PanelConfig(settings['push_rate_hz'], settings['jog_deadman_s'], token, settings['jog_speed_scale'])
         app = create_app(link, ControlDesk(pin), CommandLog(settings['command_log']), programs, _settings(None),
-                         link.limits, config)
+                         limits, config)
         shown = host if _is_loopback(host) or host not in ('0.0.0.0', '::') else socket.gethostname()
         url = f'http://{shown}:{port}/' + (f'?token={token}' if token else '')
         print(f'acme-hmi: panel of {link.namespace} at {url}', flush=True)

@@ -1,21 +1,19 @@
 """Drilling programs for the panel (pure): the programs folder, safe uploads, and the job preview.
 
-The preview is the drill command's own check (``acme-drill --dry-run``): the poses file parsed by
-:mod:`acme_sequencer.poses`, every pose checked against the joint limits by the kinematics core and
-the job planned by :func:`acme_sequencer.job.plan_job` (order and cycle estimate), so the panel
-refuses exactly what ``acme-drill`` refuses, with the same messages. Errors come back with the line
-and the field they name.
+The preview is the check every entry point uses (:func:`acme_sequencer.validation.validate_job`,
+as ``acme-drill --dry-run`` and the sequencer's action server): the poses file parsed by
+:mod:`acme_sequencer.poses`, every pose and the process values checked against the machine's
+limits, the job planned (order and cycle estimate). The panel refuses exactly what ``acme-drill``
+refuses, with the same messages; each error comes back with the line and the field it names.
 """
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
-import acme_kinematics as ak
 from acme_sequencer.drill_cli import default_job_id
-from acme_sequencer.job import UnreachableHolesError, plan_job
 from acme_sequencer.poses import PosesFileError, WorkspaceBox, parse_poses
+from acme_sequencer.validation import JobRequest, JobValidationError, validate_job
 
 from .access import UploadError, check_upload, sanitise_file_name
 
@@ -25,7 +23,7 @@ _LOCATION = re.compile(r'^(?P<file>.*?):(?P<line>\d+): (?:field (?P<field>[\w ]+
 
 
 def error_location(message):
-    """(line, field) named by a poses-file message (None where it names none)."""
+    """(line, field) named by a poses-file or validation message (None where it names none)."""
     match = _LOCATION.match(message)
     if not match:
         return None, None
@@ -45,21 +43,22 @@ class JobPreview:
     per_hole_s: float = 0.0                        # mean cycle per hole
     errors: list = field(default_factory=list)     # {'message', 'line', 'field'}
     workspace_mm: dict = None                      # {'x': [low, high], 'y': [low, high]}: the TCP's reach
+    process: str = ''                              # the process values the job runs with
     poses: list = field(default_factory=list, repr=False)   # HolePose, for the goal
 
     def as_dict(self):
         return {'name': self.name, 'ok': self.ok, 'job_id': self.job_id, 'holes': self.holes, 'order': self.order,
                 'estimate_s': self.estimate_s, 'per_hole_s': self.per_hole_s, 'errors': self.errors,
-                'workspace_mm': self.workspace_mm}
+                'workspace_mm': self.workspace_mm, 'process': self.process}
 
 
-def _error(message, line=None, field_name=None):
-    found_line, found_field = error_location(message)
-    return {'message': message, 'line': line or found_line, 'field': field_name or found_field}
+def _error(message, field_name=None):
+    line, named_field = error_location(message)
+    return {'message': message, 'line': line, 'field': field_name or named_field}
 
 
-def preview_job(data, name, settings, limits, job_id, skip_unreachable=False):
-    """Check and plan a program like ``acme-drill --dry-run`` (no ROS, nothing moves).
+def preview_job(data, name, settings, limits, job_id, request=JobRequest()):
+    """Check and plan a program like ``acme-drill --dry-run`` (no ROS, nothing moves; the journal is not read).
 
     Parameters
     ----------
@@ -68,37 +67,35 @@ def preview_job(data, name, settings, limits, job_id, skip_unreachable=False):
     name : str
         The name messages use for it.
     settings : SequencerSettings
-    limits : acme_kinematics.JointLimits
+    limits : acme_sequencer.validation.MachineLimits
     job_id : str
+    request : acme_sequencer.validation.JobRequest
+        Clamp force, drill time, skip_unreachable... as the job will ask.
 
     Returns
     -------
     JobPreview
     """
-    box = WorkspaceBox.from_limits(limits)
+    box = WorkspaceBox.from_limits(limits.joints, limits.geometry)
     workspace = {'x': [box.low_m[0] * 1e3, box.high_m[0] * 1e3], 'y': [box.low_m[1] * 1e3, box.high_m[1] * 1e3]}
     try:
         poses = parse_poses(data, name, box, csv_form=name.lower().endswith('.csv') or None)
     except PosesFileError as error:
         return JobPreview(name, False, errors=[_error(str(error))], workspace_mm=workspace)
-    matrices = np.array([hole.transform() for hole in poses])
-    q, reaches = ak.reachability(matrices, limits)
-    pose_rows = np.array([[*hole.position_m, hole.tilt_a_rad, hole.tilt_b_rad] for hole in poses])
-    holes = [{'id': hole.hole_id, 'x_mm': row[0] * 1e3, 'y_mm': row[1] * 1e3, 'z_mm': row[2] * 1e3,
-              'a_deg': float(np.degrees(row[3])), 'b_deg': float(np.degrees(row[4])),
-              'line': int(hole.source.rsplit(':', 1)[1])} for hole, row in zip(poses, pose_rows)]
+    holes = [{'id': hole.hole_id, 'x_mm': hole.position_m[0] * 1e3, 'y_mm': hole.position_m[1] * 1e3,
+              'z_mm': hole.position_m[2] * 1e3, 'a_deg': math.degrees(hole.tilt_a_rad), 'b_deg': math.degrees(hole.tilt_b_rad),
+              'line': int(hole.source.rsplit(':', 1)[1])} for hole in poses]
     try:
-        plan = plan_job([hole.hole_id for hole in poses], pose_rows, q, reaches, settings, ak.HOME_Q,
-                        None, skip_unreachable)
-    except UnreachableHolesError as error:
-        errors = [_error(f'{poses[index].source}: {message}', line=holes[index]['line'], field_name='pose')
-                  for index, _, message in error.unreachable]
-        return JobPreview(name, False, job_id, holes, errors=errors, workspace_mm=workspace)
-    except ValueError as error:
-        return JobPreview(name, False, job_id, holes, errors=[_error(f'{name}: {error}')], workspace_mm=workspace)
+        validated = validate_job(poses, request, settings, limits)
+    except JobValidationError as error:
+        return JobPreview(name, False, job_id, holes, errors=[_error(str(problem), problem.field) for problem in error.problems],
+                          workspace_mm=workspace)
+    plan, process = validated.plan, validated.process
     per_hole = plan.estimate.per_hole_s
     return JobPreview(name, True, job_id, holes, [int(i) for i in plan.order], plan.estimate.total_s,
-                      float(per_hole.mean()) if len(per_hole) else 0.0, workspace_mm=workspace, poses=poses)
+                      float(per_hole.mean()) if len(per_hole) else 0.0, workspace_mm=workspace,
+                      process=f'clamp force {process.clamp_force_threshold_n:g} N, drill time {process.drill_time_s:g} s, '
+                              f'retract {process.retract}', poses=poses)
 
 
 class ProgramFolder:
@@ -148,7 +145,7 @@ class ProgramFolder:
         temporary.replace(target)
         return f'uploads/{safe}'
 
-    def preview(self, name, settings, limits, skip_unreachable=False):
+    def preview(self, name, settings, limits, request=JobRequest()):
         """:func:`preview_job` of a program of the folder."""
         path = self.path(name)
-        return preview_job(path.read_bytes(), name, settings, limits, default_job_id(path), skip_unreachable)
+        return preview_job(path.read_bytes(), name, settings, limits, default_job_id(path), request)

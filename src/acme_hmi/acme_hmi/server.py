@@ -126,9 +126,14 @@ class Panel:
         self.desk.logout(client_id)
         return True, 'operator'
 
-    def _do_select_program(self, client_id, connection, name='', skip_unreachable=False):
-        self.set_preview(self.programs.preview(name, self.settings, self.limits, bool(skip_unreachable)))
+    def _do_select_program(self, client_id, connection, name=''):
+        self.set_preview(self.programs.preview(name, self.settings, self.limits, self.job_request()))
         return self.preview.ok, self._preview_summary()
+
+    def job_request(self):
+        """The validation request of the next job: the engineer's settings (0 = the sequencer's defaults)."""
+        from acme_sequencer.validation import JobRequest
+        return JobRequest(self.job_options['clamp_force_n'], self.job_options['drill_time_s'])
 
     def set_preview(self, preview):
         self.preview = preview
@@ -139,14 +144,19 @@ class Panel:
         if not preview.ok:
             return f'{preview.name}: {len(preview.errors)} error(s): {preview.errors[0]["message"]}'
         return (f'{preview.name}: {len(preview.holes)} holes, {len(preview.order)} to drill, '
-                f'~{preview.estimate_s:.0f} s ({preview.per_hole_s:.1f} s per hole)')
+                f'~{preview.estimate_s:.0f} s ({preview.per_hole_s:.1f} s per hole; {preview.process})')
 
     def _do_settings(self, client_id, connection, clamp_force_n=0.0, drill_time_s=0.0):
         clamp_force_n, drill_time_s = float(clamp_force_n), float(drill_time_s)
         if clamp_force_n < 0 or drill_time_s < 0:
             raise ValueError('settings: clamp force and drill time must be >= 0 (0 = the sequencer\'s default)')
         self.job_options = {'clamp_force_n': clamp_force_n, 'drill_time_s': drill_time_s}
-        return True, f'clamp force {clamp_force_n:g} N, drill time {drill_time_s:g} s (0 = default)'
+        message = f'clamp force {clamp_force_n:g} N, drill time {drill_time_s:g} s (0 = default)'
+        if self.preview is not None and self.preview.name in self.programs.names():
+            # The chosen program is checked again with the new values (the bridge's limits may refuse them).
+            self._do_select_program(client_id, connection, self.preview.name)
+            message += f'; {self._preview_summary()}'
+        return True, message
 
     def _do_start(self, client_id, connection, panel_id=''):
         from acme_sequencer.journal import job_id_from_text
@@ -269,7 +279,7 @@ def create_app(link, desk, log, programs, settings, limits, config):
         except (AccessError, UploadError) as error:
             log.record(desk.name(client_id), desk.view(client_id)['role'], 'upload', False, str(error))
             return JSONResponse({'ok': False, 'message': str(error)}, status_code=400)
-        preview = await anyio.to_thread.run_sync(programs.preview, name, settings, limits)
+        preview = await anyio.to_thread.run_sync(programs.preview, name, settings, limits, panel.job_request())
         panel.set_preview(preview)
         message = panel._preview_summary()
         log.record(desk.name(client_id), desk.view(client_id)['role'], 'upload', True, message, {'name': name})
