@@ -203,19 +203,20 @@ class GraphLink:
         from acme_sequencer.drill_cli import JobRun
         from acme_sequencer.report import write_report
         logger = self.node.get_logger()
-        run, paths = JobRun(job_id, status='ended'), []
+        run = JobRun(job_id, status='ended')
         try:
             run = self.drill_client.drill(preview.poses, job_id, clamp_force_threshold_n=clamp_force_n,
                                           drill_time_s=drill_time_s)
-            if run.result is not None:
-                stem = f'{job_id}-{time.strftime("%Y%m%dT%H%M%S")}'
-                paths = write_report(self.report_dir, stem, run.rows(), run.events, run.trace)
-                logger.info(f'job {job_id}: {run.status}; report {", ".join(str(p) for p in paths)}')
         except Exception as error:      # the panel must show the end of the job whatever happened
             logger.error(f'job {job_id}: {type(error).__name__}: {error}')
             run.status = f'ended: {error}'
         finally:
-            self.job.finish(run, [p.name for p in paths])
+            self.job.finish(run)
+        if run.result is not None:      # the report after the end is shown: its plot takes a while
+            stem = f'{job_id}-{time.strftime("%Y%m%dT%H%M%S")}'
+            paths = write_report(self.report_dir, stem, run.rows(), run.events, run.trace)
+            self.job.add_reports([p.name for p in paths])
+            logger.info(f'job {job_id}: {run.status}; report {", ".join(str(p) for p in paths)}')
 
     def jog_start(self, axis, direction, speed_scale):
         """Move one axis towards its limit in ``direction`` (+1/-1) until :meth:`jog_stop`."""
@@ -335,7 +336,11 @@ class JobTracker:
         hole.update(outcome=Outcome(result.outcome).name, reason=result.reason,
                     peak_clamp_force_n=result.peak_clamp_force, drill_time_s=result.drill_time)
 
-    def finish(self, run, reports):
+    def add_reports(self, reports):
+        with self._lock:
+            self._view['reports'] = reports
+
+    def finish(self, run):
         with self._lock:
             view = self._view
             if run.result is not None:
@@ -351,7 +356,6 @@ class JobTracker:
                 hole['current'] = False
             view['status'] = run.status or ('rejected' if run.rejected else 'lost' if run.lost else 'ended')
             view['phase'] = view['status']
-            view['reports'] = reports
             self.running = False
             self.version += 1
 

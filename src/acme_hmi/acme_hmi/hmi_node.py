@@ -123,7 +123,10 @@ def _serve(args, settings, listener, host, port, token, pin):
         url = f'http://{shown}:{port}/' + (f'?token={token}' if token else '')
         print(f'acme-hmi: panel of {link.namespace} at {url}', flush=True)
         server = uvicorn.Server(uvicorn.Config(app, log_level='warning', ws='websockets-sansio', lifespan='off'))
-        server.run(sockets=[listener])
+        try:
+            server.run(sockets=[listener])
+        except KeyboardInterrupt:       # uvicorn shuts down gracefully, then raises the signal again
+            pass
         return EXIT_OK
     finally:
         link.close()

@@ -15,6 +15,7 @@
 import asyncio
 import hmac
 import json
+import math
 import re
 import time
 from dataclasses import dataclass
@@ -235,17 +236,17 @@ def create_app(link, desk, log, programs, settings, limits, config):
                 state = link.snapshot()
                 state.update(type='state', access=desk.view(client_id), options=panel.job_options,
                              programs=programs.names(), server_time=time.time())
-                await ws.send_text(json.dumps(state))
+                await ws.send_text(_json(state))
                 if link.job.version != sent['holes']:
                     holes = link.job.holes()
                     sent['holes'] = holes['version']
-                    await ws.send_text(json.dumps({'type': 'holes', **holes}))
+                    await ws.send_text(_json({'type': 'holes', **holes}))
                 if panel.preview_version != sent['preview'] and panel.preview is not None:
                     sent['preview'] = panel.preview_version
-                    await ws.send_text(json.dumps({'type': 'preview', **panel.preview.as_dict()}))
+                    await ws.send_text(_json({'type': 'preview', **panel.preview.as_dict()}))
                 if log.version != sent['log']:
                     sent['log'] = log.version
-                    await ws.send_text(json.dumps({'type': 'log', 'entries': log.recent(30)}))
+                    await ws.send_text(_json({'type': 'log', 'entries': log.recent(30)}))
                 await asyncio.sleep(max(period - (time.monotonic() - started), 0.005))
 
         async def answer(message):
@@ -253,7 +254,7 @@ def create_app(link, desk, log, programs, settings, limits, config):
                 panel.run_command, client_id, connection, str(message.get('command', '')),
                 dict(message.get('args') or {}))
             if message.get('command') != 'jog_alive':
-                await ws.send_text(json.dumps({'type': 'reply', 'id': message.get('id'), 'ok': ok, 'message': text}))
+                await ws.send_text(_json({'type': 'reply', 'id': message.get('id'), 'ok': ok, 'message': text}))
 
         pusher = asyncio.create_task(push())
         tasks = set()
@@ -304,6 +305,19 @@ def create_app(link, desk, log, programs, settings, limits, config):
     app = Starlette(routes=routes)
     app.state.panel = panel
     return TokenGate(app, config.token)
+
+
+def _json(value):
+    """JSON text of ``value`` with NaN and infinities as null (JavaScript's JSON.parse refuses them)."""
+    def finite(item):
+        if isinstance(item, float):
+            return item if math.isfinite(item) else None
+        if isinstance(item, dict):
+            return {k: finite(v) for k, v in item.items()}
+        if isinstance(item, (list, tuple)):
+            return [finite(v) for v in item]
+        return item
+    return json.dumps(finite(value), allow_nan=False)
 
 
 async def _read_capped(request, max_bytes):
