@@ -187,7 +187,7 @@ def test_a_whole_job_from_the_page_turns_the_holes_green_and_leaves_a_report(bro
     show(browser, 'history')
     link = wait(browser, lambda d: d.find_element('id', 'refresh-history').click() or d.find_elements(
         'css selector', '#history a.report[href$="holes.csv"]'), message='no report listed')[0]
-    assert 'wing-l-0001' in link.get_attribute('href').lower()
+    assert 'grid_first_4--wing-l-0001' in link.get_attribute('href').lower()
     text = browser.execute_async_script(
         'const done = arguments[1]; fetch(arguments[0]).then(r => r.text()).then(done, e => done(String(e)));',
         link.get_attribute('href'))

@@ -183,30 +183,33 @@ class GraphLink:
         self.drill_client.cancel()
         return True, 'cancel sent: the sequencer turns the drill off, retracts Z and records the hole'
 
-    def start_job(self, preview, panel_id, clamp_force_n=0.0, drill_time_s=0.0):
-        """Send a checked program (a :class:`~acme_hmi.programs.JobPreview`) as a job; the run goes on in a thread."""
-        from acme_sequencer.journal import job_id_from_text
+    def start_job(self, preview, panel_id, request, operator, resume=False):
+        """Send a checked program (a :class:`~acme_hmi.programs.JobPreview`) as the job of panel ``panel_id``.
+
+        The job id is ``<program>--<panel>`` as acme-drill names it (a new one per start without a panel
+        id); ``resume`` continues that panel's unfinished job. The run goes on in a thread.
+        """
+        from acme_sequencer.drill_cli import job_id_for
         if self.job.running:
             return False, 'a job is running'
         if not preview.ok:
             return False, f'{preview.name} has errors'
         if not self.drill_client.wait_for_sequencer(2.0):
             return False, f'no sequencer at {self.namespace}/drill_sequence'
-        # A panel id makes the job its own: the same program on a new panel must not resume the last one.
-        job_id = job_id_from_text(f'{preview.job_id}-{panel_id}') if panel_id else preview.job_id
+        job_id = job_id_for(preview.program, panel_id or None)
         self.job.begin(preview, job_id, panel_id)
-        threading.Thread(target=self._run_job, args=(preview, job_id, clamp_force_n, drill_time_s),
-                         daemon=True).start()
-        return True, f'job {job_id} sent ({len(preview.holes)} holes)'
+        identity = dict(resume=resume, program=preview.program, program_hash=preview.program_hash,
+                        panel_id=panel_id, operator=operator)
+        threading.Thread(target=self._run_job, args=(preview, job_id, request, identity), daemon=True).start()
+        return True, f'job {job_id} sent ({len(preview.holes)} holes{", resuming" if resume else ""})'
 
-    def _run_job(self, preview, job_id, clamp_force_n, drill_time_s):
+    def _run_job(self, preview, job_id, request, identity):
         from acme_sequencer.drill_cli import JobRun
         from acme_sequencer.report import write_report
         logger = self.node.get_logger()
         run = JobRun(job_id, status='ended')
         try:
-            run = self.drill_client.drill(preview.poses, job_id, clamp_force_threshold_n=clamp_force_n,
-                                          drill_time_s=drill_time_s)
+            run = self.drill_client.drill(preview.poses, job_id, request=request, **identity)
         except Exception as error:      # the panel must show the end of the job whatever happened
             logger.error(f'job {job_id}: {type(error).__name__}: {error}')
             run.status = f'ended: {error}'
@@ -349,7 +352,8 @@ class JobTracker:
                         self._set_hole(hole)
                 view['result'] = run.result.message
             elif run.rejected:
-                view['result'] = 'goal rejected: the sequencer is running another job'
+                view['result'] = ('goal rejected: another job is running, or this panel\'s job exists '
+                                  '(Resume continues an unfinished one; a finished one is never reused)')
             elif run.lost:
                 view['result'] = 'the sequencer vanished during the job; its journal resumes the job'
             for hole in view['holes']:

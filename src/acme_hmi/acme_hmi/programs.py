@@ -11,8 +11,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from acme_sequencer.drill_cli import default_job_id
-from acme_sequencer.poses import PosesFileError, WorkspaceBox, parse_poses
+from acme_sequencer.drill_cli import program_name
+from acme_sequencer.poses import PosesFileError, WorkspaceBox, parse_poses, program_hash
 from acme_sequencer.validation import JobRequest, JobValidationError, validate_job
 
 from .access import UploadError, check_upload, sanitise_file_name
@@ -36,7 +36,7 @@ class JobPreview:
 
     name: str
     ok: bool
-    job_id: str = ''
+    program: str = ''                              # the program's name for the job id, journal and report
     holes: list = field(default_factory=list)      # {'id', 'x_mm', 'y_mm', 'z_mm', 'a_deg', 'b_deg', 'line'}
     order: list = field(default_factory=list)      # indices into holes, drilling order
     estimate_s: float = 0.0                        # drilling time of the whole job
@@ -44,10 +44,11 @@ class JobPreview:
     errors: list = field(default_factory=list)     # {'message', 'line', 'field'}
     workspace_mm: dict = None                      # {'x': [low, high], 'y': [low, high]}: the TCP's reach
     process: str = ''                              # the process values the job runs with
+    program_hash: str = ''                         # SHA-256 of the content
     poses: list = field(default_factory=list, repr=False)   # HolePose, for the goal
 
     def as_dict(self):
-        return {'name': self.name, 'ok': self.ok, 'job_id': self.job_id, 'holes': self.holes, 'order': self.order,
+        return {'name': self.name, 'ok': self.ok, 'program': self.program, 'holes': self.holes, 'order': self.order,
                 'estimate_s': self.estimate_s, 'per_hole_s': self.per_hole_s, 'errors': self.errors,
                 'workspace_mm': self.workspace_mm, 'process': self.process}
 
@@ -57,7 +58,7 @@ def _error(message, field_name=None):
     return {'message': message, 'line': line, 'field': field_name or named_field}
 
 
-def preview_job(data, name, settings, limits, job_id, request=JobRequest()):
+def preview_job(data, name, settings, limits, program, request=JobRequest()):
     """Check and plan a program like ``acme-drill --dry-run`` (no ROS, nothing moves; the journal is not read).
 
     Parameters
@@ -68,7 +69,8 @@ def preview_job(data, name, settings, limits, job_id, request=JobRequest()):
         The name messages use for it.
     settings : SequencerSettings
     limits : acme_sequencer.validation.MachineLimits
-    job_id : str
+    program : str
+        The program's name (jobs are ``<program>--<panel>``).
     request : acme_sequencer.validation.JobRequest
         Clamp force, drill time, skip_unreachable... as the job will ask.
 
@@ -88,14 +90,15 @@ def preview_job(data, name, settings, limits, job_id, request=JobRequest()):
     try:
         validated = validate_job(poses, request, settings, limits)
     except JobValidationError as error:
-        return JobPreview(name, False, job_id, holes, errors=[_error(str(problem), problem.field) for problem in error.problems],
+        return JobPreview(name, False, program, holes, errors=[_error(str(problem), problem.field) for problem in error.problems],
                           workspace_mm=workspace)
     plan, process = validated.plan, validated.process
     per_hole = plan.estimate.per_hole_s
-    return JobPreview(name, True, job_id, holes, [int(i) for i in plan.order], plan.estimate.total_s,
+    return JobPreview(name, True, program, holes, [int(i) for i in plan.order], plan.estimate.total_s,
                       float(per_hole.mean()) if len(per_hole) else 0.0, workspace_mm=workspace,
                       process=f'clamp force {process.clamp_force_threshold_n:g} N, drill time {process.drill_time_s:g} s, '
-                              f'retract {process.retract}', poses=poses)
+                              f'retract {process.retract}',
+                      program_hash=program_hash(data if isinstance(data, bytes) else data.encode()), poses=poses)
 
 
 class ProgramFolder:
@@ -148,4 +151,4 @@ class ProgramFolder:
     def preview(self, name, settings, limits, request=JobRequest()):
         """:func:`preview_job` of a program of the folder."""
         path = self.path(name)
-        return preview_job(path.read_bytes(), name, settings, limits, default_job_id(path), request)
+        return preview_job(path.read_bytes(), name, settings, limits, program_name(path), request)

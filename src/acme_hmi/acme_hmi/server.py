@@ -159,12 +159,14 @@ class Panel:
             message += f'; {self._preview_summary()}'
         return True, message
 
-    def _do_start(self, client_id, connection, panel_id=''):
+    def _do_start(self, client_id, connection, panel_id='', resume=False):
         from acme_sequencer.journal import job_id_from_text
         if self.preview is None:
             return False, 'choose a program first'
         panel_id = job_id_from_text(panel_id.strip()) if panel_id.strip() else ''
-        return self.link.start_job(self.preview, panel_id, **self.job_options)
+        if resume and not panel_id:
+            return False, 'resume: enter the panel id of the job to continue'
+        return self.link.start_job(self.preview, panel_id, self.job_request(), self.desk.name(client_id), bool(resume))
 
     def _do_confirm_placement(self, client_id, connection):
         return self.link.confirm_placement()

@@ -121,6 +121,7 @@ function renderRunButtons(s) {
   const job = s.job, running = job.status === 'running';
   const handshake = s.handshake ? s.handshake.state : '';
   $('start').disabled = running || !(panel.preview && panel.preview.ok);
+  $('resume').disabled = $('start').disabled;
   $('confirm').disabled = job.phase !== 'awaiting_placement';
   $('confirm').classList.toggle('attention', job.phase === 'awaiting_placement');
   $('cancel').disabled = !running;
@@ -365,6 +366,7 @@ function wire() {
   $('stop-all').addEventListener('keydown', (event) => { if (event.key === 'Enter' || event.key === ' ') command('stop_all'); });
   $('control').addEventListener('click', () => command('take_control'));
   $('start').addEventListener('click', () => command('start', { panel_id: $('panel-id').value }));
+  $('resume').addEventListener('click', () => command('start', { panel_id: $('panel-id').value, resume: true }));
   $('confirm').addEventListener('click', () => command('confirm_placement'));
   $('cancel').addEventListener('click', () => command('cancel'));
   $('release').addEventListener('click', () => command('release'));
