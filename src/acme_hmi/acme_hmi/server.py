@@ -211,6 +211,7 @@ class Panel:
 def create_app(link, desk, log, programs, settings, limits, config):
     """The Starlette application of the panel (see the module docstring)."""
     panel = Panel(link, desk, log, programs, settings, limits, config)
+    logger = link.node.get_logger()
     connections = iter(range(1, 1 << 62))
 
     async def index(request):
@@ -231,6 +232,14 @@ def create_app(link, desk, log, programs, settings, limits, config):
         sent = {'holes': -1, 'preview': -1, 'log': -1}
 
         async def push():
+            try:
+                await push_forever()
+            except Exception as error:     # never silently: the tab sees the socket close and reconnects
+                logger.error(f'push to {client_id}: {type(error).__name__}: {error}')
+                await ws.close(code=1011)
+                raise
+
+        async def push_forever():
             period = 1.0 / config.push_rate_hz
             while True:
                 started = time.monotonic()
