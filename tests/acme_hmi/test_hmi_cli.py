@@ -16,9 +16,9 @@ COMMAND = [sys.executable, '-m', 'acme_hmi.hmi_node']
 
 def test_help_lists_the_exit_codes_and_version_answers():
     help_text = subprocess.run(COMMAND + ['--help'], capture_output=True, text=True, check=True).stdout
-    assert 'Exit status: 0' in help_text and '--host' in help_text and '--token' in help_text
+    assert 'exit status:' in help_text and '3    the address or port' in help_text and '--token' in help_text
     version = subprocess.run(COMMAND + ['--version'], capture_output=True, text=True, check=True).stdout
-    assert re.match(r'acme-hmi \d+\.\d+\.\d+', version)
+    assert re.match(r'acme_hmi \d+\.\d+\.\d+', version)
 
 
 def test_a_bad_setting_is_refused_naming_it(tmp_path):

@@ -5,10 +5,7 @@
 browser, a tablet, a PC). Bound to localhost unless ``--host`` says otherwise; on any other
 address the panel requires an access token (``--token``, ``$ACME_HMI_TOKEN``, or a random one
 printed in the URL). Settings: config/hmi.yaml.
-
-Exit status: 0 stopped by Ctrl-C or SIGTERM, 2 bad arguments or settings, 3 the port could not be opened.
 """
-import argparse
 import ipaddress
 import os
 import secrets
@@ -16,9 +13,13 @@ import socket
 import sys
 from pathlib import Path
 
-__all__ = ['main', 'load_panel_settings']
+from acme_msgs_py.cli import exits_quietly_on_closed_pipe
+
+__all__ = ['main', 'load_panel_settings', 'HMI_EXIT_CODES']
 
 EXIT_OK, EXIT_INPUT, EXIT_PORT = 0, 2, 3
+HMI_EXIT_CODES = {EXIT_OK: 'stopped by Ctrl-C or SIGTERM', EXIT_INPUT: 'bad arguments or settings (named)',
+                  EXIT_PORT: 'the address or port could not be opened'}
 _DEFAULTS = {'host': '127.0.0.1', 'port': 8080, 'programs_dir': 'samples', 'upload_dir': 'runs/uploads',
              'upload_max_bytes': 1 << 20, 'report_dir': 'runs', 'command_log': 'runs/hmi-commands.jsonl',
              'engineer_pin': '2468', 'push_rate_hz': 15.0, 'stale_after_s': 1.0, 'jog_deadman_s': 0.5,
@@ -52,10 +53,9 @@ def load_panel_settings(path=None):
 
 
 def _parse_args(argv):
-    from acme_hmi import __version__
-    parser = argparse.ArgumentParser(prog='acme-hmi', description=__doc__.split('\n\n')[0],
-                                     epilog=__doc__.split('\n\n')[-1], formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument('--version', action='version', version=f'%(prog)s {__version__}')
+    from acme_msgs_py.cli import program_parser
+    parser = program_parser('acme-hmi', 'acme_hmi', __doc__.split('\n\n')[0], HMI_EXIT_CODES,
+                            epilog=__doc__.split('\n\n')[1])
     parser.add_argument('--namespace', default='/acme', help='the ACME graph namespace (default /acme)')
     parser.add_argument('--host', help='address to listen on (default 127.0.0.1; 0.0.0.0 = every interface)')
     parser.add_argument('--port', type=int, help='TCP port (default 8080, 0 = any free port)')
@@ -74,6 +74,7 @@ def _is_loopback(host):
         return host == 'localhost'
 
 
+@exits_quietly_on_closed_pipe
 def main(argv=None):
     """Entry point of ``acme-hmi``."""
     args = _parse_args(sys.argv[1:] if argv is None else argv)
