@@ -217,7 +217,7 @@ class GraphLink:
             self.job.finish(run)
         if run.result is not None:      # the report after the end is shown: its plot takes a while
             stem = f'{job_id}-{time.strftime("%Y%m%dT%H%M%S")}'
-            paths = write_report(self.report_dir, stem, run.rows(), run.events, run.trace)
+            paths = write_report(self.report_dir, stem, run.rows(), run.events, run.trace, run.job_info())
             self.job.add_reports([p.name for p in paths])
             logger.info(f'job {job_id}: {run.status}; report {", ".join(str(p) for p in paths)}')
 

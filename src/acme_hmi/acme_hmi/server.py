@@ -36,7 +36,7 @@ __all__ = ['PanelConfig', 'create_app']
 
 STATIC_DIR = Path(__file__).resolve().parent / 'static'
 _TOKEN_COOKIE = 'acme_hmi_token'
-_REPORT_NAME = re.compile(r'^[A-Za-z0-9_.:\-]+-(holes\.csv|trace\.csv|trace\.png)$')
+_REPORT_NAME = re.compile(r'^[A-Za-z0-9_.:\-]+-(holes\.csv|trace\.csv|trace\.png|job\.json)$')
 
 
 @dataclass
