@@ -1,6 +1,6 @@
 """The panel's client of the ACME graph (rclpy): what it watches and the commands it sends.
 
-Watches the bridge's ``joint_states``, ``clamp_force``, ``vacuum``, ``tool_state``, the AVC's
+Watches the bridge's ``motor_states``, ``clamp_force``, ``vacuum``, ``tool_state``, the AVC's
 ``avc/telemetry`` and the sequencer's latched ``cell_handshake``; sends jobs to the sequencer's
 ``drill_sequence`` action (through :class:`acme_sequencer.drill_cli.DrillClient`, the client that
 ``acme-drill`` uses), ``confirm_placement`` and ``release``; calls the bridge's ``stop_all`` and
@@ -75,7 +75,8 @@ class GraphLink:
         self._trend = deque(maxlen=int(_TREND_S / _TREND_STEP_S))
         self._handshake_names = {v: k for k, v in vars(CellHandshake).items() if k.isupper() and isinstance(v, int)}
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
-        node.create_subscription(JointState, 'joint_states', self._sources['joints'].set, qos_profile_sensor_data)
+        # motor_states: the bridge's motor joints (joint_states carries the URDF's axis joints).
+        node.create_subscription(JointState, 'motor_states', self._on_joints, qos_profile_sensor_data)
         node.create_subscription(ClampForce, 'clamp_force', self._on_clamp, qos_profile_sensor_data)
         node.create_subscription(VacuumState, 'vacuum', self._sources['vacuum'].set, 10)
         node.create_subscription(ToolState, 'tool_state', self._sources['tool'].set, 10)
@@ -95,6 +96,14 @@ class GraphLink:
         self.drill_client.close()
 
     # --- what the panel shows ---------------------------------------------------------------------------
+
+    def _on_joints(self, message):
+        # Only the five motor joints (a message of any other shape is not the machine's).
+        try:
+            _joint_vector(message)
+        except ValueError:
+            return
+        self._sources['joints'].set(message)
 
     def _on_clamp(self, message):
         self._sources['clamp'].set(message)
