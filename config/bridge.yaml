@@ -37,7 +37,7 @@
       retracted_clearance_m: 0.002      # Z within this of d1 max counts as retracted
       drill_max_on_s: 30.0              # drill on longer = drill_timeout (dead-man); sequencer drills 5 s
       xy_clearance_m: 0.002             # X-Y and tilt moves only with Z this far above the last contact
-      drill_requester_timeout_s: 0.8    # drill action: off when its client sends no heartbeat this long (wall)
+      drill_requester_timeout_s: 0.6    # drill action: off when its client sends no heartbeat this long (wall)
       press_overshoot_fraction: 0.04    # bounded press: a guarded descent slows so the peak stays within this
       contact_stiffness_n_per_m: 2.77e6 # ... assuming this panel stiffness (Appendix C)
     sim:                          # acme_hw_bridge.sim.SimConfig (defaults: the thesis' figures)

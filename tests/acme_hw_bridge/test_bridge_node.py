@@ -436,8 +436,9 @@ def test_a_drill_left_on_by_a_silent_client_is_turned_off_after_drill_max_on_s(g
     assert f'> drill_max_on_s {DRILL_MAX_ON_S:g} s' in tool_status.message or \
         'I/O board: drill on-time limit reached' in tool_status.message
     # Not before its time: the drill was seen on for the whole limit (sim time of the tool samples).
+    # tool_state comes at 20 Hz: the first and last samples showing it on are each up to a period inside.
     on_stamps = [_stamp_s(m) for m in graph.messages('tool_state', start) if m.drill_on]
-    assert max(on_stamps) - min(on_stamps) >= DRILL_MAX_ON_S - 0.1
+    assert max(on_stamps) - min(on_stamps) >= DRILL_MAX_ON_S - 0.2
 
 
 def test_home_clears_a_fault_once_its_cause_is_gone(graph):
@@ -515,12 +516,17 @@ def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path
         g = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,
                    **params})
         try:
-            js = g.wait_for_message('joint_states', lambda m: True, 'joint states from the serial backend')
-            np.testing.assert_allclose(js.position, ak.HOME_Q, atol=1e-3)
+            # Activation commands the measured position: the servos settle on it before the drill may start.
+            def motors_still():
+                motors = g.messages('motor_states')
+                return bool(motors) and max(map(abs, motors[-1].velocity)) < 1e-4
+            g.wait_for(motors_still, 'still motors from the serial backend')
+            np.testing.assert_allclose(g.messages('motor_states')[-1].position, ak.HOME_Q, atol=1e-3)
             assert 'vacuum not attached' in g.set_bool('drill', True).message
             g.attach()
             result = g.press(700.0)
-            assert result.clamp_force >= 700.0
+            # Stopped by the board's guard on its own sample: the host's latest may be a little short of it.
+            assert result.clamp_force == pytest.approx(700.0, rel=0.05)
             assert 'nose is pressed' in g.move_joints(acme_corexy_a=0.03).message
             assert g.set_bool('drill', True).success
             assert g.trigger('stop_all').success

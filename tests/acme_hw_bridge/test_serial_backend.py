@@ -60,6 +60,8 @@ def test_open_reads_the_machine_at_home_with_fresh_stamped_samples(backend):
     assert all(abs(a - b) <= r for a, b, r in zip(state.joints.position, HOME, RESOLUTION))
     assert not any(state.is_stale(subsystem) for subsystem in api.Subsystem)
     assert abs(state.joints.stamp_s - backend.now_s()) < 1.0 and state.faults == ()
+    # A conversion made since Configure, not the board's boot placeholder (whose age is its uptime).
+    assert backend.now_s() - state.load_cell.stamp_s < 0.5 and math.isfinite(state.load_cell.force_n)
     assert state.vacuum.cup_names == api.CUP_NAMES and state.tool.feed_m == 0.0
 
 

@@ -48,7 +48,7 @@ accepted whenever the backend is open):
   ``timeout`` (<= ``interlocks.drill_max_on_s``), feedback of the feed, cancel (drill off, Z
   retracted). Refused while any axis moves or a motion goal runs; motion is refused while it runs.
   Its client publishes the goal's UUID on ``drill/heartbeat`` (unique_identifier_msgs/UUID) at
-  10 Hz or faster; silent for ``interlocks.drill_requester_timeout_s`` (0.8 s wall) the drill
+  10 Hz or faster; silent for ``interlocks.drill_requester_timeout_s`` (0.6 s wall) the drill
   stops (drill off, Z retracted): a requester that disappears stops the drill within 1 s.
 - services ``vacuum`` and ``drill`` (std_srvs/SetBool): the Venturi valve and the drill solenoid
   (kept for maintenance; the ``drill`` action is what a sequence uses). Drill on passes the same

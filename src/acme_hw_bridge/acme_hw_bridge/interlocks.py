@@ -104,9 +104,10 @@ class InterlockConfig:
         the nose touched), m. Default 0.002: below the sequencer's 3 mm retract between holes.
     drill_requester_timeout_s : float
         Wall seconds without a heartbeat from a drill goal's client after which the drill is turned
-        off (the client crashed or hangs). Default 0.8 s: with one control tick and the drill's own
-        switch-off, a requester that disappears has the drill stopped within 1 s, and a loaded host's
-        scheduling hiccups (a few hundred ms) do not stop a healthy drill.
+        off (the client crashed or hangs). Default 0.6 s (6 heartbeats at 10 Hz): a requester that
+        disappears has the drill stopped within 1 s with 0.4 s left for the control tick, the drill's
+        own switch-off and a loaded host's scheduling, while hiccups of a few hundred ms do not stop a
+        healthy drill.
     press_overshoot_fraction : float
         Bounded press: the guarded descent slows near the force so that one load-cell sample's
         travel plus the stop adds at most this fraction of the target. Default 0.04: within the
@@ -131,7 +132,7 @@ class InterlockConfig:
     retracted_clearance_m: float = 0.002
     drill_max_on_s: float = 30.0
     xy_clearance_m: float = 0.002
-    drill_requester_timeout_s: float = 0.8
+    drill_requester_timeout_s: float = 0.6
     press_overshoot_fraction: float = 0.04
     contact_stiffness_n_per_m: float = 2.77e6
 

@@ -49,6 +49,7 @@ __all__ = ['SequencerNode', 'feedback_for', 'hole_result_msg', 'main']
 
 _AT_TARGET_M = 0.0005   # d1 within this of a Z target counts as there (m)
 _FIRST_TRY_WALL_S = 1.0  # wall time a service has to answer before the request is sent again (s)
+_RETRY_S = 0.1          # ROS time between two asks for a refused safing retraction (s)
 
 
 class _Interrupt(RuntimeError):
@@ -477,7 +478,7 @@ class SequencerNode(Node):
         if not handle.accepted:
             raise _Interrupt(Event.BRIDGE_FAULT, 'drill goal not accepted by the bridge', drill_came_on=False)
         # Heartbeats from a thread of their own (wall clock, 20 Hz), not an executor timer that busy
-        # callbacks could delay: the bridge stops the drill of a requester silent for 0.8 s.
+        # callbacks could delay: the bridge stops the drill of a requester silent for 0.6 s.
         ended = threading.Event()
         heartbeat = UUID(uuid=list(handle.goal_id.uuid))
 
@@ -503,7 +504,7 @@ class SequencerNode(Node):
         if not result.success:
             if result.message.startswith('drill refused'):
                 raise _Interrupt(Event.BRIDGE_FAULT, f'drill on refused: {result.message}', drill_came_on=False)
-            raise _Interrupt(Event.BRIDGE_FAULT, f'drill stopped: {result.message}')
+            raise self._stopped_by_bridge(job, f'drill stopped: {result.message}')
         return {'peak_clamp_force_n': self._plant.peak_clamp_force_n, 'drill_time_s': result.drill_time,
                 'details': self._hole_details(job)}
 
@@ -522,7 +523,15 @@ class SequencerNode(Node):
         try:
             self._call('drill', SetBool.Request(data=False), check=False)
             self._cancel_move()
-            self._move_joints(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
+            # The bridge refuses motion while a drill goal is still ending (its cancel was just sent):
+            # ask again until the retraction is taken or the move timeout has passed.
+            started_s = self._now_s()
+            handle = self._send_move(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
+            while handle is None and self._now_s() - started_s < self.settings.move_timeout_s:
+                self._wait(lambda: False, _RETRY_S, 'retraction retry', job, timeout_event=None)
+                handle = self._send_move(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
+            if handle is not None:
+                self._finish_move(job, handle, allow_refusal=True)
             self._wait(lambda: self._plant.q[Z] >= ak.HOME_Q[Z] - _AT_TARGET_M, self.settings.move_timeout_s,
                        'Z retraction', job)
         finally:
@@ -603,11 +612,18 @@ class SequencerNode(Node):
         finally:
             self._move_handle = None
         if not outcome.result.success and not allow_refusal:
-            self._check(job)  # a vacuum loss or latched fault the topics already show names the cause
-            message = outcome.result.message
-            event = Event.VACUUM_LOST if 'vacuum_lost' in message and job.attached else Event.BRIDGE_FAULT
-            raise _Interrupt(event, f'move stopped: {message}')
+            raise self._stopped_by_bridge(job, f'move stopped: {outcome.result.message}')
         return outcome.result
+
+    def _stopped_by_bridge(self, job, message):
+        """The _Interrupt for a goal the bridge ended unsuccessfully, named by its cause.
+
+        A vacuum loss or latched fault the topics already show raises from ``_check``; the bridge's
+        answer may also come before those topics do, so its message names a vacuum loss too.
+        """
+        self._check(job)
+        event = Event.VACUUM_LOST if 'vacuum_lost' in message and job.attached else Event.BRIDGE_FAULT
+        return _Interrupt(event, message)
 
     def _cancel_move(self):
         handle = self._move_handle

@@ -246,7 +246,9 @@ class SerialBackend(api.Backend):
                 link.cleared.set()
             link.cycle_durations_s.append(time.perf_counter() - started)
             link.cycles += 1
-            if self._servo_measured is not None and self._board_measured is not None and \
+            # Open is done once both devices answered and the board's load cell has converted (it settles
+            # for a while after Configure): the bridge's first tick must not judge a sample not yet taken.
+            if self._servo_measured is not None and self._board_measured is not None and self._load_cell_seq and \
                     all(each.connected for each in self._links):
                 self._first_cycle.set()
             next_cycle += self.config.cycle_period_s
@@ -348,10 +350,12 @@ class SerialBackend(api.Backend):
                 z_actuators=api.ZActuatorSample(tuple(status.z_positions_m), status.guard_stopped, stamp),
                 vacuum=api.VacuumSample(tuple(status.vacuum_pa), status.vacuum_valve, stamp),
                 tool=api.ToolSample(status.drill_valve, _feed_estimate_m(status), status.feed_at_end, stamp))
-            new = 1 if self._load_cell_count is None else \
-                (status.load_cell_sample_count - self._load_cell_count) & 0xFFFF
+            count = status.load_cell_sample_count
+            # First status: only the newest conversion counts, and only if the board has made one since its
+            # boot (before that its history holds placeholders whose age is the board's uptime).
+            new = min(count, 1) if self._load_cell_count is None else (count - self._load_cell_count) & 0xFFFF
+            self._load_cell_count = count
             if new:
-                self._load_cell_count = status.load_cell_sample_count
                 self.load_cell_samples_lost += max(0, new - proto.LOAD_CELL_HISTORY)
                 self._load_cell_seq += new
                 for age_index in reversed(range(min(new, proto.LOAD_CELL_HISTORY))):    # oldest first
