@@ -41,14 +41,18 @@ def ros():
     context.try_shutdown()
 
 
-def test_tf_composes_to_the_mount_times_fpk_and_the_description_is_the_urdf(ros):
+@pytest.mark.parametrize('model', ak.KINEMATIC_MODELS)
+def test_tf_composes_to_the_mount_times_fpk_and_the_description_is_the_urdf(ros, model):
+    """For either kinematic model (the graph's kinematic_model parameter, as acme-cell --kinematic-model gives it)."""
+    geometry = ak.Geometry(model=model)
     namespace, prefix = f'/sp_{uuid.uuid4().hex[:6]}', f'p{uuid.uuid4().hex[:4]}_'
     mount = Mount((0.0, 0.01, 0.12), (np.pi, 0.0, 0.3))
     publisher = StatePublisher(cli_args=['--ros-args', '-r', f'__ns:={namespace}'], use_global_arguments=False,
                                context=ros, parameter_overrides=[
                                    Parameter('frame_prefix', value=prefix),
                                    Parameter('mount_xyz_m', value=list(mount.xyz)),
-                                   Parameter('mount_rpy_rad', value=list(mount.rpy))])
+                                   Parameter('mount_rpy_rad', value=list(mount.rpy)),
+                                   Parameter(ak.MODEL_PARAMETER, value=model)])
     probe = Node('probe', namespace=namespace, context=ros)
     got = {'tf': {}, 'static': {}, 'description': None}
     condition = threading.Condition()
@@ -96,9 +100,9 @@ def test_tf_composes_to_the_mount_times_fpk_and_the_description_is_the_urdf(ros)
     while frame != prefix + 'acme_mount':          # walk the tree from the TCP up to the root
         parent, transform, _ = frames[frame]
         T, frame = transform @ T, parent
-    np.testing.assert_allclose(T, matrix_from_xyz_rpy(mount.xyz, mount.rpy) @ ak.fpk(q), atol=1e-9)
+    np.testing.assert_allclose(T, matrix_from_xyz_rpy(mount.xyz, mount.rpy) @ ak.fpk(q, geometry), atol=1e-9)
     assert all(s == stamp for _, _, s in got['tf'].values())        # stamped with the joint state's stamp
-    assert got['description'] == robot_description(mount=mount, prefix=prefix)
+    assert got['description'] == robot_description(geometry, mount=mount, prefix=prefix)
 
 
 def test_joint_state_conversion_round_trip():
