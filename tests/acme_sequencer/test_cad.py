@@ -68,6 +68,24 @@ def test_saddle_sample_gives_poses_whose_tool_axes_follow_the_normals_with_the_g
     assert centre.tilt_a_rad == centre.tilt_b_rad == 0.0
 
 
+def test_the_gimbal_stays_within_0_1_deg_of_every_saddle_normal_at_the_servos_resolution():
+    """The real tilt servos stop on a Dynamixel position unit (0.088 deg): that alone must not cost the
+    0.1 deg the saddle test allows (the sim's servos reach their targets exactly)."""
+    from dataclasses import replace
+
+    from acme_hw_bridge.serial.dynamixel import POSITION_RAD_PER_UNIT
+    from acme_sequencer.validation import planned_normality_error
+
+    def on_a_unit(angle):
+        return round(angle / POSITION_RAD_PER_UNIT) * POSITION_RAD_PER_UNIT
+
+    holes = load_cad_holes(SAMPLES / 'saddle_panel.csv', SAMPLES / 'saddle_placement.yaml', GIMBAL)
+    errors = [planned_normality_error(replace(h, tilt_a_rad=on_a_unit(h.tilt_a_rad), tilt_b_rad=on_a_unit(h.tilt_b_rad)),
+                                      GIMBAL) for h in holes]
+    assert max(errors) < math.radians(0.1)
+    assert max(errors) > 0.0     # the rounding does show
+
+
 def _validate(holes, geometry, skip_unreachable=False):
     limits = MachineLimits(geometry=geometry)
     return validate_job(holes, JobRequest(skip_unreachable=skip_unreachable), SequencerSettings(), limits)
