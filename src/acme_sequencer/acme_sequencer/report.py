@@ -6,7 +6,8 @@ topic, per-hole rows (:class:`HoleRow`) and the job's identity (:class:`JobInfo`
 
 For traceability (aerospace): per hole the commanded pose, the pose measured when the drill came on,
 peak and mean clamp force, drill time, whether the feed-stroke end was reached, the vibration RMS
-and AVC state when the AVC ran, and UTC wall-clock times (``-holes.csv``); per job the panel id,
+and AVC state when the AVC ran, UTC wall-clock times, and the normality error at the drill with
+holes beyond the thesis' +-0.5 deg flagged ``OUT OF TOLERANCE`` (``-holes.csv``); per job the panel id,
 program and its hash, operator, software version and configuration hash (``-job.json``, and the
 first lines of ``-holes.csv``). The plot marks the clamp threshold and the press stop, labels the
 holes, and keeps a per-hole summary panel beside the trace that stays readable for 500 holes.
@@ -43,6 +44,14 @@ class HoleRow:
     avc_state: str = ''
     start_utc: float = math.nan     # wall clock, s since the epoch
     end_utc: float = math.nan
+    #: rad, tool axis vs the surface normal at the drill (NaN: unknown); beyond the tolerance: flagged
+    normality_error_rad: float = math.nan
+
+    @property
+    def normality_flag(self):
+        """'' within the thesis' +-0.5 deg (or unknown), else OUT OF TOLERANCE."""
+        from .validation import NORMALITY_TOLERANCE_RAD
+        return 'OUT OF TOLERANCE' if self.normality_error_rad > NORMALITY_TOLERANCE_RAD else ''
 
 
 @dataclass(frozen=True)
@@ -96,19 +105,23 @@ def mean_hole_cycle_s(breakdown):
 
 def format_hole_table(rows):
     """A fixed-width text table of the holes (goal order)."""
-    header = f'{"#":>4}  {"hole":<12} {"outcome":<11} {"peak N":>7} {"drill s":>7}  reason'
+    header = f'{"#":>4}  {"hole":<12} {"outcome":<11} {"peak N":>7} {"drill s":>7} {"normal deg":>10}  reason'
     lines = [header, '-' * len(header)]
     for row in rows:
         force = f'{row.peak_clamp_force_n:7.0f}' if _finite_positive(row.peak_clamp_force_n) else f'{"-":>7}'
         drill = f'{row.drill_time_s:7.2f}' if _finite_positive(row.drill_time_s) else f'{"-":>7}'
-        lines.append(f'{row.index:>4}  {row.hole_id:<12} {row.outcome.name:<11} {force} {drill}  {row.reason}')
+        error = row.normality_error_rad
+        normal = f'{math.degrees(error):10.3f}' if math.isfinite(error) else f'{"-":>10}'
+        reason = '; '.join(filter(None, (row.normality_flag and f'normality {row.normality_flag} (+-0.5 deg)', row.reason)))
+        lines.append(f'{row.index:>4}  {row.hole_id:<12} {row.outcome.name:<11} {force} {drill} {normal}  {reason}')
     return '\n'.join(lines)
 
 
 HOLE_COLUMNS = ['index', 'hole_id', 'outcome', 'peak_clamp_force_n', 'drill_time_s', 'reason',
                 'commanded_x_mm', 'commanded_y_mm', 'commanded_z_mm', 'commanded_a_deg', 'commanded_b_deg',
                 'measured_x_mm', 'measured_y_mm', 'measured_z_mm', 'measured_a_deg', 'measured_b_deg',
-                'mean_clamp_force_n', 'feed_end_reached', 'vibration_rms_m_s2', 'avc_state', 'start_utc', 'end_utc']
+                'mean_clamp_force_n', 'feed_end_reached', 'vibration_rms_m_s2', 'avc_state', 'start_utc', 'end_utc',
+                'normality_error_deg', 'normality_flag']
 
 
 def write_report(directory, stem, rows, events, trace, job=None):
@@ -126,7 +139,8 @@ def write_report(directory, stem, rows, events, trace, job=None):
             writer.writerow([row.index, row.hole_id, row.outcome.name, _csv_float(row.peak_clamp_force_n),
                              _csv_float(row.drill_time_s), row.reason, *poses, _csv_float(row.mean_clamp_force_n),
                              int(bool(row.feed_end_reached)), _csv_float(row.vibration_rms_m_s2), row.avc_state,
-                             _utc(row.start_utc), _utc(row.end_utc)])
+                             _utc(row.start_utc), _utc(row.end_utc),
+                             _csv_float(math.degrees(row.normality_error_rad)), row.normality_flag])
     paths = [holes_path]
     if job is not None:
         job_path = directory / f'{stem}-job.json'

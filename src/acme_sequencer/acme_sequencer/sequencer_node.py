@@ -12,6 +12,7 @@ Every goal is checked with batch IPK before anything moves. Faults and cancels f
 of :mod:`acme_sequencer.sequence`: drill off, Z retracted, the hole journalled, then the job stops
 or goes on. Wall-clock watchdogs catch a silent bridge, since sim time stops with it.
 """
+from dataclasses import replace
 import hashlib
 import json
 import math
@@ -43,7 +44,7 @@ from .planning import retract_d1_m
 from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings, software_version
-from .validation import JobRequest, MachineLimits, check_request, validate_job
+from .validation import JobRequest, MachineLimits, check_request, planned_normality_error, validate_job
 
 __all__ = ['SequencerNode', 'feedback_for', 'hole_result_msg', 'main']
 
@@ -122,9 +123,15 @@ class SequencerNode(Node):
             self.declare_parameter(name, value)
         self.settings = SequencerSettings.from_mapping(
             {name: self.get_parameter(name).value for name in SequencerSettings().as_parameters()})
-        self.add_on_set_parameters_callback(self.parameters_callback)
         #: Joint limits and the bridge's interlocks every goal is validated against (config/*.yaml).
         self.limits = MachineLimits.from_config()
+        # The kinematic model of the graph (kinematics.yaml's /** section, or -p kinematic_model:=...).
+        model = self.declare_parameter(ak.MODEL_PARAMETER, self.limits.geometry.model).value
+        if model not in ak.KINEMATIC_MODELS:
+            raise ValueError(f'parameter {ak.MODEL_PARAMETER}: {model!r} unknown, expected one of '
+                             f'{list(ak.KINEMATIC_MODELS)}')
+        self.limits = replace(self.limits, geometry=replace(self.limits.geometry, model=model))
+        self.add_on_set_parameters_callback(self.parameters_callback)
         self._plant = _PlantView()
         self._goal_lock = threading.Lock()
         self._active_job = None
@@ -296,6 +303,8 @@ class SequencerNode(Node):
         # The bridge refuses X-Y travel below the lowest retract height of the job (a second, independent check).
         job.min_travel_d1_m = min((retract_d1_m(plan.holes[i].q[Z], plan.holes[i].q[Z], process.retract_clearance_m,
                                                 ak.HOME_Q[Z]) for i in plan.order), default=0.0)
+        # Normality error per hole: the planned one (a CAD normal) where the bridge reports none at drill-on.
+        job.planned_normality_rad = [planned_normality_error(h, self.limits.geometry) for h in validated.holes]
         self.get_logger().info(
             f'job {goal.job_id!r}: {len(plan.order)} holes to drill, {len(plan.preset)} decided before motion, '
             f'estimated {plan.estimate.total_s:.1f} s of drilling')
@@ -343,7 +352,7 @@ class SequencerNode(Node):
         q = np.array([_joint_vector_or_nan(js) for js in response.joint_states]).reshape(-1, 5)
         # Tilts of each pose as the joints reach them (A = theta5 roll, B = theta4 pitch).
         holes = [HolePose(hole.id, (hole.pose.position.x, hole.pose.position.y, hole.pose.position.z),
-                          float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source)
+                          float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source, _normal_or_none(hole.normal))
                  for i, hole in enumerate(goal.holes)]
         validated = validate_job(holes, request, self.settings, self.limits, journal.resume_decisions,
                                  reach=lambda _: (q, response.reachability))
@@ -488,7 +497,11 @@ class SequencerNode(Node):
         threading.Thread(target=beat, name='drill-heartbeat', daemon=True).start()
         on_s = self._now_s()
         q = self._plant.q
-        job.measured_pose = (*ak.fpk(q)[:3, 3], q[TILT_A], q[TILT_B]) if q is not None else ()
+        job.measured_pose = (*ak.fpk(q, self.limits.geometry)[:3, 3], q[TILT_A], q[TILT_B]) if q is not None else ()
+        # The bridge's tilt error where the nose meets the panel (the sim knows its surface), else the planned one.
+        tool, index = self._plant.tool, job.sequence.current.index
+        measured = tool.normality_error if tool is not None else math.nan
+        job.normality_error_rad = measured if math.isfinite(measured) else job.planned_normality_rad[index]
         self._plant.start_drilling()
         try:
             outcome = self._await(handle.get_result_async(), 'drilling', job, timeout_event=Event.BRIDGE_FAULT,
@@ -513,7 +526,7 @@ class SequencerNode(Node):
         details = {'measured_pose': [float(v) for v in job.measured_pose], 'start_utc': job.hole_wall_start,
                    'end_utc': time.time()}
         if job.measured_pose:
-            details.update(self._plant.drilling_details())
+            details.update(self._plant.drilling_details(), normality_error_rad=job.normality_error_rad)
         return details
 
     def _make_safe(self, job):
@@ -773,6 +786,12 @@ class SequencerNode(Node):
                                f'waiting for the plant')
 
 
+def _normal_or_none(vector):
+    """A Hole's surface normal as a tuple, None when the program gives none (all zero)."""
+    normal = (vector.x, vector.y, vector.z)
+    return normal if any(normal) else None
+
+
 def feedback_for(feedback, sequence, estimate, clamp_force_n, elapsed_s):
     """Fill a DrillSequence feedback from the sequence: O(1) in the number of holes (no scan per message)."""
     hole = sequence.current
@@ -807,6 +826,7 @@ def hole_result_msg(result):
     msg.avc_state = str(details.get('avc_state', ''))
     msg.start_utc = float(details.get('start_utc', 0.0))
     msg.end_utc = float(details.get('end_utc', 0.0))
+    msg.normality_error = float(details.get('normality_error_rad', math.nan))
     return msg
 
 
@@ -836,6 +856,8 @@ class _Job:
         self.min_travel_d1_m = 0.0   # the lowest retract height of the job: the bridge refuses X-Y travel below
         self.hole_wall_start = math.nan
         self.measured_pose = ()
+        self.planned_normality_rad = []   # per hole (goal order), rad; NaN where the program gives no normal
+        self.normality_error_rad = math.nan
 
 
 def main(args=None):
