@@ -652,3 +652,7 @@ def test_a_drill_whose_requester_goes_silent_stops_within_1_s(graph):
     assert time.monotonic() - silent_at <= 1.0
     result = _wait_future(handle.get_result_async(), 'drill result').result
     assert not result.success and 'requester silent' in result.message
+    # Latched for whoever looks next (the requester is gone), until home.
+    graph.wait_for_message('tool_state', lambda m: 'drill_requester_lost' in m.fault, 'the latched fault')
+    assert graph.trigger('home').success
+    graph.wait_for_message('tool_state', lambda m: m.fault == '', 'fault cleared by home', since=time.monotonic())

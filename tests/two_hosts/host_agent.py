@@ -69,7 +69,9 @@ def drive(namespace, job_id):
              holes={h.id: h.outcome for h in job.holes} if job else {},
              handshake=acme.get_handshake().detail if acme.get_handshake() else '')
 
-    emit(kind='sent', ok=acme.drill_holes(holes, job_id, placement_confirmed=True, drill_time_s=5.0,
+    # 20 s of drilling (2 s wall at x10): the link goes down while the drill is on, whatever the host's load;
+    # 5 s (0.5 s wall) could end before the bridge missed its first heartbeats.
+    emit(kind='sent', ok=acme.drill_holes(holes, job_id, placement_confirmed=True, drill_time_s=20.0,
                                           feedback_callback=on_feedback))
     acme.wait_until_complete(120.0)
     result('first')

@@ -84,6 +84,7 @@ class FaultCode(enum.Enum):
     Z_OUT_OF_SYNC = 'z_out_of_sync'          # the four Z actuators disagree beyond tolerance
     CLAMP_LOST = 'clamp_lost'                # clamp force fell below the threshold while drilling
     DRILL_TIMEOUT = 'drill_timeout'          # the drill stayed on longer than drill_max_on_s
+    DRILL_REQUESTER_LOST = 'drill_requester_lost'   # a drill goal's client fell silent (crash, link lost)
     CONTACT_WHILE_MOVING = 'contact_while_moving'   # the nose met something during X-Y or tilt motion
     EMERGENCY_STOP = 'emergency_stop'        # the emergency-stop input (board: drill off, Z stopped, latched)
     COBOT_STOP = 'cobot_stop'                # the cobot safety input (UR safety output through the relay)

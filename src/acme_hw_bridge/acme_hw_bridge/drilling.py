@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Protocol
 
-from .backend import BackendError, MachineState
+from .backend import BackendError, Fault, FaultCode, MachineState, Subsystem
 from .control import ControlLoop
 from .interlocks import CommandRefusedError
 
@@ -127,6 +127,9 @@ class DrillExecutor:
                     return ended(False, f'canceled: {c.make_safe("drill canceled")}')
                 silent_s = requester.silent_for_s()
                 if silent_s > silent_limit_s:
+                    # Latched: the hole is partly drilled and nobody may be listening; home clears it.
+                    c.interlocks.latch(Fault(FaultCode.DRILL_REQUESTER_LOST, Subsystem.TOOL, 'drill',
+                                             f'drill requester silent for {silent_s:.2f} s while drilling', now))
                     reaction = c.make_safe('drill requester silent')
                     c.logger.error(f'drill requester silent for {silent_s:.2f} s: {reaction}')
                     return ended(False, f'requester silent for {silent_s:.2f} s '

@@ -292,6 +292,10 @@ class Interlocks:
                 new.append(fault)
         return new
 
+    def latch(self, fault: Fault) -> None:
+        """Latch a fault that an event raised (not a condition of the state): ``reset`` clears it."""
+        self._latched.setdefault((fault.code, fault.target), fault)
+
     @property
     def active_faults(self) -> tuple[Fault, ...]:
         """Latched faults, oldest first."""
