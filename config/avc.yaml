@@ -13,6 +13,8 @@ avc:
     spindle:
       band_hz: [45.0, 110.0]      # range the spindle fundamental may take
     engage_on_drill: true         # engage while tool_state.drill_on (avc/enable works too)
+    gravity_base_m_s2: [0.0, 0.0, -9.80665]  # gravity in {0} (a horizontal panel); with the tilts in
+                                  # joint_states it gives the moving mass's weight along the damper axis
     live:                         # mode: live: the loop in a process of its own (docs/avc-live.md)
       cpu: -1                     # core it is pinned to: -1 = the first isolated core, else the last
       priority: 80                # SCHED_FIFO priority 1..99 (0: SCHED_OTHER); warns where refused

@@ -1,6 +1,7 @@
 """The avc node through real rclpy: telemetry arrives, engagement follows avc/enable and drill_on,
 unstable gains are refused with the reason (at start-up and as a parameter change), and in live
 mode the loop process's death disables the amplifier until avc/enable restarts it."""
+import math
 import os
 import signal
 import threading
@@ -9,10 +10,12 @@ import pytest
 import rclpy
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
 from acme_msgs_py.msg import AvcTelemetry, ToolState
+from acme_avc.actuator import damper_gravity_m_s2
 from acme_avc.avc_node import AvcNode
 
 NAMESPACE = '/avc_test'
@@ -69,6 +72,7 @@ def test_telemetry_and_enable_through_rclpy(graph):
     spinner.start()
     idle = _wait_for(messages, arrived, lambda m: True, 10.0)
     assert not idle.engaged and idle.controller == 'velocity_fb_tone_ff'
+    assert not idle.spindle_locked and math.isnan(idle.spindle_frequency) and idle.gravity_axis == 0.0
     assert client.wait_for_service(timeout_sec=5.0)
     reply = client.call_async(SetBool.Request(data=True))
     done = threading.Event()
@@ -78,6 +82,16 @@ def test_telemetry_and_enable_through_rclpy(graph):
     engaged = _wait_for(messages, arrived,
                         lambda m: m.engaged and m.accel_rms < 0.5 * m.accel_rms_uncontrolled, 15.0)
     assert engaged.force_rms > 1.0 and engaged.loop_rate > 0.0 and engaged.supervisor == ''
+    # The spindle frequency nobody told it (the sim's sine at 70.18 Hz), tracked from the accelerometer.
+    tracked = _wait_for(messages, arrived, lambda m: m.spindle_locked, 10.0)
+    assert tracked.spindle_frequency == pytest.approx(70.18, abs=0.3)
+    # Tilt B at 10 deg in joint_states (URDF names, any order): its gravity along the damper axis is fed forward.
+    joints = probe.create_publisher(JointState, 'joint_states', 10)
+    joints.publish(JointState(name=['acme_tilt_a', 'acme_x', 'acme_y', 'acme_z', 'acme_tilt_b'],
+                              position=[0.05, 0.2, 0.1, 0.07, math.radians(10.0)]))
+    expected = damper_gravity_m_s2([0.07, 0.0, 0.0, math.radians(10.0), 0.05])
+    tilted = _wait_for(messages, arrived, lambda m: abs(m.gravity_axis - expected) < 1e-6, 10.0)
+    assert abs(tilted.gravity_axis) == pytest.approx(1.70, abs=0.01) and tilted.engaged
     # Disabled while the drill runs: stays engaged through tool_state.drill_on.
     tool_state.publish(ToolState(drill_on=True))
     done.clear()

@@ -54,6 +54,9 @@ def test_the_loop_runs_in_its_own_real_time_process_and_damps(live):
     assert snap.engaged and snap.supervisor == '' and snap.controller == 'velocity_fb_tone_ff'
     assert snap.accel_rms_m_s2 < 0.5 * snap.accel_rms_uncontrolled_m_s2
     assert snap.loop_rate_hz > 2500.0 and live.lost == 0  # the node's reader keeps up with the ring
+    assert snap.spindle_locked and snap.spindle_frequency_hz == pytest.approx(70.18, abs=0.3)
+    assert live.set_gravity(-1.70)
+    _wait(lambda: live.snapshot().gravity_axis_m_s2 == -1.70, 5.0, 'the gravity in the loop')
     live.replace_settings(AvcSettings.from_flat({**SETTINGS, 'controller': 'thesis_pp'}))
     _wait(lambda: live.snapshot().controller == 'thesis_pp', 30.0, 'the new controller')
 

@@ -217,8 +217,9 @@ def damper_gravity_m_s2(q, gravity_base_m_s2=(0.0, 0.0, -STANDARD_GRAVITY_M_S2))
 
     The damper is bolted to the nose with its axis along {0} X at the home pose (the nose frame's
     -y); the tilts turn it with the nose. ``gravity_base_m_s2`` is gravity in {0}, which depends on
-    how the panel is oriented (default: a horizontal panel, {0} z up). 10 deg of tilt A on a
-    horizontal panel gives 1.70 m/s^2.
+    how the panel is oriented (default: a horizontal panel, {0} z up). 10 deg of tilt B (theta4,
+    ``acme_tilt_b``) on a horizontal panel gives 1.70 m/s^2; tilt A (theta5) alone leaves the axis
+    horizontal and adds nothing.
     """
     from .structure.bodies import link_frames
 

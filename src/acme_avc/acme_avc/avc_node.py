@@ -11,25 +11,37 @@ Run: ``acme-avc --ros-args -r __ns:=/acme --params-file config/avc.yaml`` (or ``
 - Engages while the bridge's ``tool_state.drill_on`` is true (``engage_on_drill``) or while
   enabled through the ``avc/enable`` service (std_srvs/SetBool; enabling also clears a trip and
   restarts a failed live loop).
-- Publishes ``avc/telemetry`` (acme_msgs_py/AvcTelemetry) at ``telemetry_rate_hz`` and
+- Follows the tilts in ``joint_states`` (sensor_msgs/JointState; ``acme_tilt_a``, ``acme_tilt_b``,
+  rad): gravity along the damper axis (``gravity_base_m_s2`` in {0}) goes to the loop, whose
+  controller feeds the moving mass's weight forward.
+- Publishes ``avc/telemetry`` (acme_msgs_py/AvcTelemetry: with the spindle frequency the
+  feedforward tracks, its lock, and the gravity fed forward) at ``telemetry_rate_hz`` and
   ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at a tenth of it and on every supervisor trip.
 - Parameters from config/avc.yaml, validated at start-up and on every change: a limit beyond the
   actuator's rating or gains that destabilise the loop on the model are refused with the reason.
 """
+import math
 import sys
 import threading
 
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
 from acme_msgs_py.graph import run_node
+from acme_msgs_py.joints import JOINT_NAMES, TILT_A, TILT_B
 from acme_msgs_py.msg import AvcTelemetry, ToolState
+
+from .actuator import damper_gravity_m_s2
 
 from .live_loop import LiveLoop
 from .loop import build_sim_loop
 from .settings import DEFAULTS, AvcSettings, build_controllers, build_plant
+
+#: A change of gravity along the axis smaller than this is not sent to the loop, m/s^2 (0.3 mN on the mass).
+_GRAVITY_STEP_M_S2 = 1e-3
 
 _RESTART_ONLY = ('mode', 'rate_hz', 'sim_load_case', 'limits.', 'sensors.', 'supervisor.', 'telemetry_rate_hz',
                  'live.')
@@ -54,6 +66,9 @@ class AvcNode(Node):
         self._telemetry_pub = self.create_publisher(AvcTelemetry, 'avc/telemetry', 10)
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(ToolState, 'tool_state', self._tool_state_callback, 10)
+        self._gravity_sent = math.nan
+        self._joint_state_error = ''
+        self.create_subscription(JointState, 'joint_states', self._joint_states_callback, 10)
         self.create_service(SetBool, 'avc/enable', self._enable_callback)
         self._telemetry_count = 0
         self.create_timer(1.0 / values['telemetry_rate_hz'], self._telemetry_callback)
@@ -92,6 +107,23 @@ class AvcNode(Node):
         if self._settings.values['engage_on_drill'] and msg.drill_on != self._drill_on:
             self._drill_on = msg.drill_on
             self._apply_engagement(clear_trip=msg.drill_on)
+
+    def _joint_states_callback(self, msg):
+        """Gravity along the damper axis from the tilts (the only joints that turn the axis) to the loop."""
+        by_name = dict(zip(msg.name, msg.position))
+        try:
+            tilt_b, tilt_a = by_name[JOINT_NAMES[TILT_B]], by_name[JOINT_NAMES[TILT_A]]
+        except KeyError:
+            error = (f'joint_states without {JOINT_NAMES[TILT_B]} and {JOINT_NAMES[TILT_A]} (got {list(msg.name)}): '
+                     'gravity feedforward not updated')
+            if error != self._joint_state_error:
+                self.get_logger().warning(f'avc: {error}')
+            self._joint_state_error = error
+            return
+        self._joint_state_error = ''
+        gravity = damper_gravity_m_s2([0.0, 0.0, 0.0, tilt_b, tilt_a], self._settings.values['gravity_base_m_s2'])
+        if not abs(gravity - self._gravity_sent) < _GRAVITY_STEP_M_S2 and self._loop.set_gravity(gravity):
+            self._gravity_sent = gravity
 
     def _enable_callback(self, request, response):
         """avc/enable: true engages (clears a latched trip, restarts a failed live loop), false releases the request."""
@@ -152,6 +184,9 @@ class AvcNode(Node):
         msg.loop_jitter_p99 = float(snap.loop_jitter_p99_s)
         msg.overruns = int(snap.overruns)
         msg.supervisor = snap.supervisor
+        msg.spindle_frequency = float(snap.spindle_frequency_hz)
+        msg.spindle_locked = bool(snap.spindle_locked)
+        msg.gravity_axis = float(snap.gravity_axis_m_s2)
         self._telemetry_pub.publish(msg)
         self._telemetry_count += 1
         if snap.supervisor and snap.supervisor != self._last_trip:
@@ -177,7 +212,9 @@ class AvcNode(Node):
             status.level, status.message = DiagnosticStatus.OK, 'engaged' if snap.engaged else 'idle'
         figures = {'controller': snap.controller, 'accel_rms_m_s2': snap.accel_rms_m_s2,
                    'force_rms_n': snap.force_rms_n, 'stroke_m': snap.stroke_m, 'loop_rate_hz': snap.loop_rate_hz,
-                   'loop_jitter_p99_s': snap.loop_jitter_p99_s, 'overruns': snap.overruns}
+                   'loop_jitter_p99_s': snap.loop_jitter_p99_s, 'overruns': snap.overruns,
+                   'spindle_frequency_hz': snap.spindle_frequency_hz, 'spindle_locked': snap.spindle_locked,
+                   'gravity_axis_m_s2': snap.gravity_axis_m_s2}
         status.values = [KeyValue(key=k, value=f'{v:.6g}' if isinstance(v, float) else str(v)) for k, v in figures.items()]
         array = DiagnosticArray()
         array.header.stamp = stamp

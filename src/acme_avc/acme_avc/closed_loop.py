@@ -267,12 +267,11 @@ class DamperPlant:
         self._M[n, :n], self._M[n, n:] = plant.C[0], plant.D[0, :2]
         self._limiter = ForceLimiter(limits, plant.dt_s)
         self._sensors = sensors
-        eye = np.eye(n)
-        self._rest = np.linalg.solve(eye - plant.A, plant.B[:, 1] * self._gravity_force_n)
         self.reset()
 
     def reset(self):
         """Back to rest at the start of the load record, cold coil, sensors reading the rest state."""
+        self._rest = np.linalg.solve(np.eye(self._n) - self.plant.A, self.plant.B[:, 1] * self._gravity_force_n)
         self._xu = np.zeros(self._n + 2)
         self._xu[:self._n] = self._rest
         self._out = np.empty(self._n + 1)
@@ -284,6 +283,11 @@ class DamperPlant:
         self.accel_m_s2 = self.accel_uncontrolled_m_s2 = self.force_n = 0.0
         self.stroke_m = rest_stroke
         self.force_saturated = self.at_stop = False
+
+    def set_gravity(self, gravity_axis_m_s2):
+        """Gravity along the damper axis from now on, m/s^2 (the nose tilted while the loop runs)."""
+        self.gravity_axis_m_s2 = float(gravity_axis_m_s2)
+        self._gravity_force_n = self.plant.rating.moving_mass_kg * self.gravity_axis_m_s2
 
     @property
     def thermal_rms_n(self):

@@ -39,15 +39,16 @@ from .realtime import default_cpu, make_realtime
 from .settings import AvcSettings, build_controllers, build_plant
 from .shm_ring import Ring, ring_bytes
 
-__all__ = ['LiveLoop', 'LoopChannel', 'GatedDamper', 'TELEMETRY', 'OVERRAN', 'SATURATED', 'AT_STOP',
+__all__ = ['LiveLoop', 'LoopChannel', 'GatedDamper', 'TELEMETRY', 'OVERRAN', 'SATURATED', 'AT_STOP', 'SPINDLE_LOCKED',
            'run_loop_process']
 
 #: One record per period, loop -> node. Times in ns (CLOCK_MONOTONIC), the rest SI.
 TELEMETRY = np.dtype([('start_ns', '<i8'), ('late_ns', '<i8'), ('work_ns', '<i8'), ('gap_ns', '<i8'),
                       ('accel', '<f8'), ('accel_uncontrolled', '<f8'), ('stroke', '<f8'), ('force', '<f8'),
-                      ('force_rms', '<f8'), ('gain', '<f8'), ('flags', '<u8')])
+                      ('force_rms', '<f8'), ('gain', '<f8'), ('spindle_hz', '<f8'), ('gravity', '<f8'),
+                      ('flags', '<u8')])
 #: flags bits of a TELEMETRY record.
-OVERRAN, SATURATED, AT_STOP = 1, 2, 4
+OVERRAN, SATURATED, AT_STOP, SPINDLE_LOCKED = 1, 2, 4, 8
 #: One JSON message, node -> loop.
 COMMAND = np.dtype([('size', '<u4'), ('payload', 'S4092')])
 
@@ -225,10 +226,12 @@ def _run(channel, settings):
     reason = ['']
 
     def on_period(start_ns, late_ns, work_ns, gap_ns, overran):
+        spindle_hz, locked = loop.spindle()
         flags = (OVERRAN if overran else 0) | (SATURATED if source.force_saturated else 0) | (
-            AT_STOP if source.at_stop else 0)
+            AT_STOP if source.at_stop else 0) | (SPINDLE_LOCKED if locked else 0)
         telemetry.put(start_ns, late_ns, work_ns, gap_ns, source.accel_m_s2, source.accel_uncontrolled_m_s2,
-                       source.stroke_m, source.force_n, source.thermal_rms_n, supervisor.gain, flags)
+                       source.stroke_m, source.force_n, source.thermal_rms_n, supervisor.gain, spindle_hz,
+                       loop.gravity_axis_m_s2, flags)
         words[_W_HEARTBEAT] = loop.steps
         if supervisor.reason != reason[0]:
             reason[0] = supervisor.reason
@@ -239,6 +242,8 @@ def _run(channel, settings):
                     loop.set_engaged(command['engage'], clear_trip=command.get('clear_trip', False))
                 if 'settings' in command:
                     requests.put(command['settings'])
+                if 'gravity' in command:
+                    loop.set_gravity(command['gravity'])
 
     words[_W_STATE] = RUNNING
     try:
@@ -255,8 +260,8 @@ def _run(channel, settings):
 class LiveLoop:
     """Starts, feeds, reads and watches the loop process (node side; see the module docstring).
 
-    Offers what the node uses of a ControlLoop: :meth:`set_engaged`, :meth:`snapshot`, and
-    :meth:`replace_settings` for new gains.
+    Offers what the node uses of a ControlLoop: :meth:`set_engaged`, :meth:`set_gravity`,
+    :meth:`snapshot`, and :meth:`replace_settings` for new gains.
 
     Parameters
     ----------
@@ -275,6 +280,7 @@ class LiveLoop:
         self._dt_ns = int(round(settings.dt_s * 1e9))
         self._lock = threading.Lock()  # the node's producers (executor threads, watchdog) of commands
         self._engaged_request = (False, False)
+        self._gravity = 0.0
         self.fault = ''
         self.fault_time_s = math.nan
         self.overruns = 0
@@ -393,6 +399,7 @@ class LiveLoop:
         self.fault = ''
         self.fault_time_s = math.nan
         self._start()
+        self.set_gravity(self._gravity)
         engaged, _ = self._engaged_request
         if engaged:
             self.set_engaged(True, clear_trip=True)
@@ -427,6 +434,12 @@ class LiveLoop:
         self._engaged_request = (bool(engaged), bool(clear_trip))
         if not self.fault:
             self._send({'engage': bool(engaged), 'clear_trip': bool(clear_trip)})
+
+    def set_gravity(self, gravity_axis_m_s2):
+        """Gravity along the damper axis (m/s^2) to the loop; False if its command queue is full (try again)."""
+        self._gravity = float(gravity_axis_m_s2)
+        with self._lock:
+            return self.fault == '' and self.channel is not None and self.channel.send({'gravity': self._gravity})
 
     def replace_settings(self, settings):
         """New gains: the loop process rebuilds its controller from ``settings`` (checked by the caller).
@@ -474,5 +487,8 @@ class LiveLoop:
             force_saturated=bool(np.any(records['flags'] & SATURATED)),
             stroke_at_stop=bool(np.any(records['flags'] & AT_STOP)),
             loop_rate_hz=float(rate), loop_jitter_p99_s=jitter, overruns=self.overruns, supervisor=reason,
-            steps=int(channel.words[_W_HEARTBEAT]) if channel is not None else self.periods)
+            steps=int(channel.words[_W_HEARTBEAT]) if channel is not None else self.periods,
+            spindle_frequency_hz=float(last['spindle_hz']) if last is not None else math.nan,
+            spindle_locked=bool(last is not None and last['flags'] & SPINDLE_LOCKED),
+            gravity_axis_m_s2=float(last['gravity']) if last is not None else math.nan)
 

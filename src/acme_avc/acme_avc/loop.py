@@ -13,7 +13,10 @@ compute the controller's command, scale it by the supervisor's gain, apply it. I
   (:mod:`acme_avc.live_loop`), out of reach of the executor's interpreter lock.
 
 :meth:`ControlLoop.snapshot` returns the figures of the telemetry window since the previous
-snapshot (thread-safe), which the node publishes.
+snapshot (thread-safe), which the node publishes: with the spindle frequency the feedforward runs
+at (:func:`spindle_state`). :meth:`ControlLoop.set_gravity` passes gravity along the damper axis
+(from the tilts in ``joint_states``) to the controller's feedforward of the moving mass's weight and
+to a simulated source.
 """
 from collections import deque
 from dataclasses import dataclass
@@ -28,7 +31,7 @@ from .closed_loop import DamperPlant
 from .structure import loads
 from .supervisor import Supervisor, SupervisorState
 
-__all__ = ['ControlLoop', 'LoopSnapshot', 'LoopTiming', 'sim_load', 'build_sim_loop']
+__all__ = ['ControlLoop', 'LoopSnapshot', 'LoopTiming', 'sim_load', 'build_sim_loop', 'spindle_state']
 
 _IDLE = (SupervisorState.OFF, SupervisorState.TRIPPED)
 
@@ -53,6 +56,9 @@ class LoopSnapshot:
     overruns: int
     supervisor: str
     steps: int
+    spindle_frequency_hz: float = math.nan
+    spindle_locked: bool = False
+    gravity_axis_m_s2: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -65,6 +71,12 @@ class LoopTiming:
     jitter_max_s: float
     overruns: int
     periods: int
+
+
+def spindle_state(controller):
+    """(frequency Hz, locked) the controller's feedforward runs at; (NaN, False) without one."""
+    frequency = getattr(controller, 'spindle_frequency_hz', math.nan)
+    return frequency, math.isfinite(frequency)
 
 
 def sim_load(case_name, t_s, spindle_hz, seed=0):
@@ -110,6 +122,7 @@ class ControlLoop:
         self.overruns = 0
         self.steps = 0
         self._idle = True
+        self.gravity_axis_m_s2 = 0.0
         self._reset_window()
         self._rate_hz = float('nan')
 
@@ -124,8 +137,20 @@ class ControlLoop:
             else:
                 self.supervisor.disengage()
 
+    def set_gravity(self, gravity_axis_m_s2):
+        """Gravity along the damper axis (m/s^2) to the controller (and its successors) and a simulated source;
+        True (taken)."""
+        with self._lock:
+            self.gravity_axis_m_s2 = float(gravity_axis_m_s2)
+            for target in (self._controller, self._pending_controller, self.source):
+                if hasattr(target, 'set_gravity'):
+                    target.set_gravity(self.gravity_axis_m_s2)
+        return True
+
     def replace_controller(self, controller):
-        """Swap the controller at the next period (its state starts from reset)."""
+        """Swap the controller at the next period (its state starts from reset, with the gravity known)."""
+        if hasattr(controller, 'set_gravity'):
+            controller.set_gravity(self.gravity_axis_m_s2)
         controller.reset()
         with self._lock:
             self._pending_controller = controller
@@ -233,9 +258,14 @@ class ControlLoop:
         return LoopTiming(self._rate_hz, float(np.percentile(jitter, 50)), float(np.percentile(jitter, 99)),
                           float(np.max(jitter)), self.overruns, int(periods.size))
 
+    def spindle(self):
+        """(frequency Hz, locked) of the controller's feedforward; (NaN, False) while idle (its tracker is not fed)."""
+        return (math.nan, False) if self._idle else spindle_state(self._controller)
+
     def snapshot(self):
         """Figures of the telemetry window since the previous snapshot (then starts a new window)."""
         with self._lock:
+            spindle_hz, locked = self.spindle()
             n = max(self._n, 1)
             src = self.source
             jitter = math.nan
@@ -249,7 +279,8 @@ class ControlLoop:
                 force_n=src.force_n, force_rms_n=src.thermal_rms_n, stroke_m=src.stroke_m,
                 force_saturated=self._saturated, stroke_at_stop=self._at_stop, loop_rate_hz=self._rate_hz,
                 loop_jitter_p99_s=jitter, overruns=self.overruns, supervisor=self.supervisor.reason,
-                steps=self.steps)
+                steps=self.steps, spindle_frequency_hz=spindle_hz, spindle_locked=locked,
+                gravity_axis_m_s2=self.gravity_axis_m_s2)
             self._reset_window()
         return snap
 

@@ -41,6 +41,7 @@ DEFAULTS = {
     'sim_load_case': 'drilling',
     'sim_real_time_factor': 0.0,
     'engage_on_drill': True,
+    'gravity_base_m_s2': [0.0, 0.0, -9.80665],
     'live.cpu': -1,
     'live.priority': 80,
     'live.spin_fraction': 0.6,
@@ -144,6 +145,9 @@ class AvcSettings:
         band = v['spindle.band_hz']
         if len(band) != 2 or not all(isinstance(f, (int, float)) for f in band) or not 1.0 <= band[0] < band[1] <= 400.0:
             raise ValueError(f'spindle.band_hz: [low, high] with 1 <= low < high <= 400 Hz expected, got {band!r}')
+        gravity = v['gravity_base_m_s2']
+        if len(gravity) != 3 or not all(isinstance(g, (int, float)) and math.isfinite(g) for g in gravity):
+            raise ValueError(f'gravity_base_m_s2: [x, y, z] in m/s^2 expected, got {gravity!r}')
         if v['sim_load_case'] not in _SIM_CASES:
             raise ValueError(f'sim_load_case: one of {_SIM_CASES} expected, got {v["sim_load_case"]!r}')
         for name, low, high in (('rate_hz', 500.0, 50000.0), ('telemetry_rate_hz', 1.0, 1000.0),

@@ -13,3 +13,6 @@ float64 loop_rate               # Hz, achieved control-loop rate
 float64 loop_jitter_p99         # s, 99th percentile of |period - nominal|
 uint32 overruns                 # loop periods that missed their deadline since start
 string supervisor               # empty when healthy, else why the supervisor ramped the actuator off
+float64 spindle_frequency       # Hz, spindle frequency the feedforward runs at (tracked or told), NaN while unlocked
+bool spindle_locked             # the tracker holds a spindle tone (always true when the frequency is told)
+float64 gravity_axis            # m/s^2, gravity along the damper axis fed forward (from the tilts in joint_states)
