@@ -19,3 +19,5 @@ float64 vibration_rms           # m/s^2, AVC nose acceleration RMS while drillin
 string avc_state                # '' when the AVC did not run; else "engaged", "off" and the supervisor's reason
 float64 start_utc               # wall clock, s since the epoch (UTC)
 float64 end_utc
+float64 normality_error         # rad, tool axis vs the surface normal at the drill: the bridge's (the sim knows its
+                                # panel) at drill-on, else the planned one (a CAD normal); NaN: not drilled or no normal

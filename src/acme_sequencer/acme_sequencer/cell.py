@@ -7,6 +7,11 @@ the state publisher (/tf, /tf_static, robot_description) and the sequencer; then
 client sends the job and shows its progress. Prints the per-hole table and the cycle-time summary,
 writes the run report, stops the graph (Ctrl-C cancels the job safely first).
 
+Curved panels: ``acme-cell --panel cylinder`` (a fuselage barrel) or ``--panel saddle`` (doubly
+curved) gives the sim that surface and drills the matching CAD sample (points and normals);
+``--kinematic-model gimbal`` switches every node to the gimbal model, which follows the saddle's
+normals that Table 4-1's chain cannot (those holes are skipped, and the report says why).
+
 Two graphs side by side: ``acme-cell --namespace /acme2`` (same domain, separate names and clocks) or
 ``--domain 7`` (another ROS domain). This is what ``make demo`` runs.
 
@@ -14,6 +19,7 @@ It supervises its children: SIGINT or SIGTERM stops them all (the sequencer firs
 that the bridge's own safe stop, drill off and Z retracted, is the last word); a child that dies stops
 the others and ends ``acme-cell`` with status 4, naming the child and its log.
 """
+import math
 import os
 import signal
 import subprocess
@@ -23,6 +29,7 @@ import threading
 import time
 from pathlib import Path
 
+import acme_kinematics as ak
 from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['main', 'GraphProcesses', 'CellSimulator', 'NodeDiedError', 'CELL_EXIT_CODES']
@@ -40,10 +47,11 @@ CELL_EXIT_CODES = {
 }
 #: What ``acme-cell`` starts, in start order (it stops them in the reverse order).
 GRAPH_NODES = (
-    ('bridge', 'acme_hw_bridge.bridge_node', 'bridge.yaml'),
-    ('kinematics', 'acme_kinematics.kinematics_node', 'kinematics.yaml'),
-    ('state_publisher', 'acme_description.state_publisher', 'description.yaml'),
-    ('sequencer', 'acme_sequencer.sequencer_node', 'sequencer.yaml'),
+    # kinematics.yaml's /** section (kinematic_model) reaches every node that computes kinematics.
+    ('bridge', 'acme_hw_bridge.bridge_node', ('bridge.yaml', 'kinematics.yaml')),
+    ('kinematics', 'acme_kinematics.kinematics_node', ('kinematics.yaml',)),
+    ('state_publisher', 'acme_description.state_publisher', ('description.yaml', 'kinematics.yaml')),
+    ('sequencer', 'acme_sequencer.sequencer_node', ('sequencer.yaml', 'kinematics.yaml')),
 )
 
 
@@ -88,7 +96,7 @@ class GraphProcesses:
     """
 
     def __init__(self, namespace='/acme', speed=1.0, journal_dir=None, extra_sequencer_params=None,
-                 extra_bridge_params=None, env=None, log_dir=None):
+                 extra_bridge_params=None, env=None, log_dir=None, kinematic_model=None):
         self.namespace = '/' + namespace.strip('/')
         self.speed = speed
         self.journal_dir = journal_dir
@@ -96,6 +104,8 @@ class GraphProcesses:
         self.extra_bridge_params = dict(extra_bridge_params or {})
         self.env = dict(os.environ if env is None else env)
         self.log_dir = log_dir
+        # One switch for the whole graph; None keeps config/kinematics.yaml's.
+        self.common_params = {ak.MODEL_PARAMETER: kinematic_model} if kinematic_model else {}
         self.processes = {}
         self._lock = threading.Lock()
         self._watch_stop = threading.Event()
@@ -104,11 +114,11 @@ class GraphProcesses:
         """Start every node (the sequencer may be restarted alone with :meth:`start_sequencer`)."""
         bridge_params = {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)),
                          **self.extra_bridge_params}
-        for name, module, config_name in GRAPH_NODES:
+        for name, module, config_names in GRAPH_NODES:
             if name == 'sequencer':
                 self.start_sequencer()
             else:
-                self._spawn(name, module, config_name, bridge_params if name == 'bridge' else {})
+                self._spawn(name, module, config_names, bridge_params if name == 'bridge' else {})
         return self
 
     def start_sequencer(self):
@@ -116,7 +126,7 @@ class GraphProcesses:
         params = dict(self.extra_sequencer_params)
         if self.journal_dir:
             params['journal_dir'] = self.journal_dir
-        self._spawn('sequencer', 'acme_sequencer.sequencer_node', 'sequencer.yaml', params)
+        self._spawn(*GRAPH_NODES[-1], params)   # the sequencer: last in GRAPH_NODES
 
     def kill(self, name):
         """SIGKILL one node (a crash), and reap it."""
@@ -166,13 +176,12 @@ class GraphProcesses:
                     process.kill()
                     process.wait()
 
-    def _spawn(self, name, module, config_name, params):
+    def _spawn(self, name, module, config_names, params):
         args = [sys.executable, '-m', module, '--ros-args', '-r', f'__ns:={self.namespace}',
                 '-r', f'/clock:={self.namespace}/clock']
-        config = _config(config_name)
-        if config:
+        for config in filter(None, map(_config, config_names)):
             args += ['--params-file', config]
-        for key, value in params.items():
+        for key, value in {**self.common_params, **params}.items():
             args += ['-p', f'{key}:={value}']
         if name != 'bridge':
             args += ['-p', 'use_sim_time:=true']
@@ -230,8 +239,9 @@ class CellSimulator:
 
 
 def _parse_args(argv):
-    starts = '\n'.join(f'  {name:<11} python -m {module} --params-file config/{config_name}'
-                       for name, module, config_name in GRAPH_NODES)
+    starts = '\n'.join(f'  {name:<15} python -m {module} '
+                       + ' '.join(f'--params-file config/{config}' for config in config_names)
+                       for name, module, config_names in GRAPH_NODES)
     parser = program_parser('acme-cell', 'acme_sequencer', __doc__.split('\n\n')[0], CELL_EXIT_CODES,
                             epilog='starts, each in its own process, in the graph namespace (use_sim_time, '
                                    '/clock remapped into it):\n' + starts + '\nand plays the cobot/PLC '
@@ -240,6 +250,12 @@ def _parse_args(argv):
     parser.add_argument('--domain', type=int, help='ROS_DOMAIN_ID for the whole graph (default: inherited)')
     parser.add_argument('--speed', type=float, default=7.0, help='sim real-time factor (default 7: about a minute)')
     parser.add_argument('--poses', type=Path, help='poses file (default: the shipped 5 x 10 sample grid)')
+    parser.add_argument('--panel', choices=sorted(CURVED_PANELS) + ['plane'], default='plane',
+                        help='the sim\'s panel: plane (the 5 x 10 grid), cylinder (a fuselage barrel of 1 m radius, '
+                             'samples/barrel_panel.csv) or saddle (doubly curved, samples/saddle_panel.csv), the '
+                             'curved ones drilled from CAD points and normals; holes a model cannot reach are skipped')
+    parser.add_argument('--kinematic-model', choices=ak.KINEMATIC_MODELS,
+                        help='kinematic model of every node (default: config/kinematics.yaml kinematic_model)')
     parser.add_argument('--holes', type=int, help='drill only the first N holes of the file')
     parser.add_argument('--journal-dir', help='journal directory (default: a fresh temporary one)')
     parser.add_argument('--report-dir', type=Path, default=Path('runs'), help='run report directory (default runs/)')
@@ -248,13 +264,22 @@ def _parse_args(argv):
     return parser.parse_args(argv)
 
 
-def _sample_poses():
+#: --panel: the CAD program, its placement and the sim's panel (the surface the program was made on).
+CURVED_PANELS = {
+    'cylinder': ('barrel_panel.csv', 'barrel_placement.yaml',
+                 {'sim.panel_shape': 'cylinder', 'sim.panel_radius_m': 1.0, 'sim.panel_yaw_rad': math.pi / 2}),
+    'saddle': ('saddle_panel.csv', 'saddle_placement.yaml',
+               {'sim.panel_shape': 'saddle', 'sim.panel_radius_m': 0.5, 'sim.panel_second_radius_m': 0.5}),
+}
+
+
+def _sample(name):
     here = Path(__file__).resolve()
-    for candidate in (Path('samples/grid_5x10.txt'), here.parents[3] / 'samples' / 'grid_5x10.txt',
-                      Path(sys.prefix) / 'share' / 'acme_sequencer' / 'samples' / 'grid_5x10.txt'):
+    for candidate in (Path('samples') / name, here.parents[3] / 'samples' / name,
+                      Path(sys.prefix) / 'share' / 'acme_sequencer' / 'samples' / name):
         if candidate.is_file():
             return candidate
-    raise FileNotFoundError('samples/grid_5x10.txt not found; pass --poses')
+    raise FileNotFoundError(f'samples/{name} not found; pass --poses')
 
 
 @exits_quietly_on_closed_pipe
@@ -267,15 +292,29 @@ def main(argv=None):
 
     from .poses import PosesFileError, load_poses
 
+    from .cad import load_cad_holes, load_placement
+    from .validation import JobRequest, MachineLimits
+
+    configured = MachineLimits.from_config()
+    geometry = ak.Geometry(model=args.kinematic_model) if args.kinematic_model else configured.geometry
+    bridge_params, request = {}, JobRequest()
     try:
-        poses_path = args.poses or _sample_poses()
-        holes = load_poses(poses_path)[:args.holes]
+        if args.panel == 'plane':
+            poses_path = args.poses or _sample('grid_5x10.txt')
+            holes = load_poses(poses_path)[:args.holes]
+        else:
+            program, placement, bridge_params = CURVED_PANELS[args.panel]
+            poses_path = args.poses or _sample(program)
+            holes = load_cad_holes(poses_path, load_placement(_sample(placement)), geometry, configured.joints)
+            holes = holes[:args.holes]
+            request = JobRequest(skip_unreachable=True)   # the report names what this model cannot reach
     except (PosesFileError, FileNotFoundError) as error:
         print(f'acme-cell: {error}', file=sys.stderr)
         return 2
     journal_dir = args.journal_dir or tempfile.mkdtemp(prefix='acme-journal-')
     log_dir = args.log_dir or tempfile.mkdtemp(prefix='acme-cell-logs-')
-    graph = GraphProcesses(args.namespace, args.speed, journal_dir, log_dir=log_dir)
+    graph = GraphProcesses(args.namespace, args.speed, journal_dir, extra_bridge_params=bridge_params,
+                           log_dir=log_dir, kinematic_model=args.kinematic_model)
     died = []
 
     def on_node_death(error):
@@ -292,7 +331,7 @@ def main(argv=None):
               f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in {log_dir}', flush=True)
         graph.start()
         graph.watch(on_node_death)
-        return _drill(args, graph, holes, poses_path, log_dir)
+        return _drill(args, graph, holes, poses_path, log_dir, geometry, request)
     except NodeDiedError as error:
         print(f'acme-cell: {error}; stopping the other nodes', file=sys.stderr)
         return EXIT_NODE_DIED
@@ -309,7 +348,7 @@ def main(argv=None):
         graph.stop()
 
 
-def _drill(args, graph, holes, poses_path, log_dir):
+def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
     """Play the cell and drill the job on a started graph; returns the exit status."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
@@ -317,17 +356,19 @@ def _drill(args, graph, holes, poses_path, log_dir):
     from .drill_cli import DrillClient, finish_run, job_id_for, program_name, run_with_progress
 
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    client = DrillClient(graph.namespace, node_name='cell')
+    client = DrillClient(graph.namespace, node_name='cell', geometry=geometry)
     try:
         from tqdm import tqdm
         cell = CellSimulator(client, release=False, log=tqdm.write)
         if not client.wait_for_sequencer(30.0):
             print(f'acme-cell: the sequencer did not come up; see {log_dir}', file=sys.stderr)
             return 3
-        print(f'acme-cell: drilling {len(holes)} holes of {poses_path}', flush=True)
+        print(f'acme-cell: drilling {len(holes)} holes of {poses_path} on a {args.panel} panel, kinematic model '
+              f'{geometry.model}', flush=True)
         started = time.monotonic()
         run = run_with_progress(client, holes, job_id_for(program_name(poses_path)), prompt_operator=False,
-                                progress=not args.no_progress, program=program_name(poses_path))
+                                progress=not args.no_progress, program=program_name(poses_path),
+                                request=request)
         if run is None:
             return EXIT_INTERRUPTED
         code = finish_run(client, run, args.report_dir)

@@ -1,5 +1,8 @@
 """`acme-drill --poses FILE [--panel SERIAL]`: drill a panel with a program, show the progress, report it.
 
+``--poses`` is a poses file (mm/deg), or with ``--placement PLACEMENT.yaml`` a CAD hole list (points
+and normals in the part's frame, :mod:`acme_sequencer.cad`) turned into poses by the kinematic model.
+
 (The same program is ``ros2 run acme_sequencer drill --poses FILE`` on a ROS install.)
 
 A poses file is a *program*; each panel drilled with it is a *job* with its own id and journal:
@@ -11,7 +14,8 @@ drilled|redrill|skip`` (journalled with time and who), never by editing the prog
 
 - ``--dry-run`` validates the file, checks every pose against the joint limits with the kinematics
   core, reads the journal of the job (read-only) and prints the planned order and the estimated cycle
-  time: no graph needed, nothing moves.
+  time: no graph needed, nothing moves. For a CAD hole list it also prints the planned normality
+  error per hole and which holes each kinematic model can reach.
 - Otherwise the job goes to ``<namespace>/drill_sequence``; a progress bar shows the hole, phase and
   clamp force; the operator is asked to confirm placement on the terminal (``--yes``: the goal says
   placement is already confirmed, e.g. by the cell; without ``--yes`` and without a terminal the
@@ -30,17 +34,19 @@ import sys
 import threading
 import time
 import uuid
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import acme_kinematics as ak
 from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
+from .cad import load_cad_holes, load_placement
 from .journal import RESOLUTIONS, HoleJournal, JournalError, job_id_from_text
 from .poses import PosesFileError, format_number, load_poses, program_hash
 from .report import HoleRow, JobInfo, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
 from .sequence import HOLE_PHASES_IN_ORDER, Outcome
 from .settings import RETRACT_MODES, SequencerSettings, load_settings
-from .validation import JobRequest, JobValidationError, MachineLimits, validate_job
+from .validation import JobRequest, JobValidationError, MachineLimits, planned_normality_error, validate_job
 
 __all__ = ['main', 'DrillClient', 'JobRun', 'dry_run', 'job_id_for', 'last_unfinished_job', 'program_name',
            'resolve_main']
@@ -125,7 +131,7 @@ class JobRun:
             rows.append(HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time,
                                 commanded, _mm_deg(h.measured_pose) if len(h.measured_pose) == 5 else (),
                                 h.mean_clamp_force, h.feed_end_reached, h.vibration_rms, h.avc_state, h.start_utc,
-                                h.end_utc))
+                                h.end_utc, h.normality_error))
         return rows
 
     def job_info(self):
@@ -158,16 +164,19 @@ class DrillClient:
     namespace : str
         The ACME graph's namespace.
     node_name : str
+    geometry : acme_kinematics.Geometry, optional
+        The graph's kinematic model (default: the configured one), with which the holes' tilts become poses.
     """
 
-    def __init__(self, namespace='/acme', node_name=None, context=None):
+    def __init__(self, namespace='/acme', node_name=None, context=None, geometry=None):
         from rclpy.qos import qos_profile_sensor_data
 
         from acme_msgs_py.msg import ClampForce
 
         from .commander import AcmeCommander
 
-        self.commander = AcmeCommander(namespace, node_name or f'drill_{id(self) & 0xffffff:x}', context=context)
+        self.commander = AcmeCommander(namespace, node_name or f'drill_{id(self) & 0xffffff:x}', context=context,
+                                       geometry=geometry)
         self.namespace = self.commander.namespace
         self.node = self.commander.node
         self._run = None
@@ -312,14 +321,19 @@ def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None
     for index in sorted(plan.preset):
         result = plan.preset[index]
         print(f'  {result.outcome.name:<11} {result.hole_id}: {result.reason}', file=out)
+    with_normals = any(hole.normal is not None for hole in holes)
+    # The planned normality error: tool axis of the pose against the CAD normal (a CAD hole list only).
+    normality = f' {"normal deg":>10}' if with_normals else ''
     print(f'\n{"step":>4}  {"hole":<12} {"X mm":>8} {"Y mm":>8} {"Z mm":>8} {"A deg":>6} {"B deg":>6} '
-          f'{"est. s":>7}', file=out)
+          f'{"est. s":>7}{normality}', file=out)
     for step, (index, seconds) in enumerate(zip(plan.order, estimate.per_hole_s), 1):
         x, y, z, a, b = plan.holes[index].pose_m_rad
         mm = [format_number(v * 1e3) for v in (x, y, z)]
         deg = [format_number(math.degrees(v)) for v in (a, b)]
+        if with_normals:
+            normality = f' {math.degrees(planned_normality_error(holes[index], limits.geometry)):10.3f}'
         print(f'{step:>4}  {holes[index].hole_id:<12} {mm[0]:>8} {mm[1]:>8} {mm[2]:>8} {deg[0]:>6} {deg[1]:>6} '
-              f'{seconds:7.2f}', file=out)
+              f'{seconds:7.2f}{normality}', file=out)
     if plan.order:
         per_hole = estimate.per_hole_s.mean()
         phases = ', '.join(f'{phase.value} {seconds:.2f} s' for phase, seconds in estimate.mean_by_phase_s().items())
@@ -329,12 +343,37 @@ def dry_run(holes, settings, job_id, request=JobRequest(), limits=None, out=None
     return EXIT_OK
 
 
+def print_model_reach(path, placement, settings, request, out=None):
+    """Which holes of a CAD hole list each kinematic model can drill (the dry run's comparison)."""
+    out = out or sys.stdout
+    configured = MachineLimits.from_config()
+    print('\nreach by kinematic model (config/kinematics.yaml kinematic_model chooses; '
+          f'configured: {configured.geometry.model}):', file=out)
+    for model in ak.KINEMATIC_MODELS:
+        limits = MachineLimits(configured.joints, ak.Geometry(model=model), configured.bridge)
+        holes = load_cad_holes(path, placement, limits.geometry, limits.joints)
+        try:
+            plan = validate_job(holes, replace(request, skip_unreachable=True), settings, limits).plan
+        except JobValidationError as error:
+            print(f'  {model:<17} refused: {error}', file=out)
+            continue
+        refused = [holes[i].hole_id for i in sorted(plan.preset)]
+        errors = [planned_normality_error(holes[i], limits.geometry) for i in plan.order]
+        worst = f', worst planned normality error {math.degrees(max(errors)):.3f} deg' if errors else ''
+        print(f'  {model:<17} reaches {len(plan.order)} of {len(holes)} holes{worst}'
+              + (f'; cannot drill {", ".join(refused)}' if refused else ''), file=out)
+
+
 def _parse_args(argv):
     parser = program_parser('acme-drill', 'acme_sequencer', __doc__.split('\n\n')[0], DRILL_EXIT_CODES,
                             epilog='acme-drill resolve JOB HOLE --as drilled|redrill|skip decides an UNCONFIRMED hole '
                                    '(acme-drill resolve --help)')
     parser.add_argument('--poses', required=True, type=Path,
-                        help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV)')
+                        help='poses file (text "[id] X Y Z A B" in mm/deg, or CSV); with --placement a CAD hole '
+                             'list (CSV [id,] x_mm,y_mm,z_mm,nx,ny,nz in the part frame)')
+    parser.add_argument('--placement', type=Path,
+                        help='placement of the part on ACME (YAML: translation_mm + rotation_rpy_deg, or three '
+                             'reference_points): --poses is then a CAD hole list')
     parser.add_argument('--panel', help='the panel drilled (e.g. its serial number): job id <program>--<panel>')
     parser.add_argument('--resume', action='store_true',
                         help='continue the last unfinished job of this program (or of --panel), after showing it')
@@ -385,7 +424,11 @@ def main(argv=None):
               'confirms placement, or run from a terminal', file=sys.stderr)
         return EXIT_INPUT
     try:
-        holes = load_poses(args.poses)
+        if args.placement:
+            limits = MachineLimits.from_config()
+            holes = load_cad_holes(args.poses, load_placement(args.placement), limits.geometry, limits.joints)
+        else:
+            holes = load_poses(args.poses)
         settings = _settings(args.settings)
         program = program_name(args.poses)
         job_id = args.job_id or (job_id_for(program, args.panel) if args.panel or not args.resume
@@ -401,7 +444,10 @@ def main(argv=None):
         return EXIT_INPUT
     request = JobRequest(args.clamp_force, args.drill_time, args.retract, args.skip_unreachable, args.allow_large)
     if args.dry_run:
-        return dry_run(holes, settings, job_id, request, resume=args.resume)
+        status = dry_run(holes, settings, job_id, request, resume=args.resume)
+        if args.placement:
+            print_model_reach(args.poses, load_placement(args.placement), settings, request)
+        return status
     return _run_live(args, holes, job_id, request, identity)
 
 
