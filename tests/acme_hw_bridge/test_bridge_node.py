@@ -25,7 +25,7 @@ from acme_hw_bridge.bridge_node import BridgeNode, BridgeSettings
 from acme_hw_bridge.interlocks import InterlockConfig
 from acme_hw_bridge.sim import SimConfig
 from acme_msgs_py.action import Drill, MoveTo
-from acme_msgs_py.conversions import matrix_to_pose
+from acme_msgs_py.conversions import matrix_to_pose, pose_to_matrix
 from acme_msgs_py.joints import JOINT_NAMES
 from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
 from acme_msgs_py.srv import InjectFault
@@ -304,6 +304,21 @@ def test_cartesian_move_travels_at_height_and_gives_feedback(graph):
     assert len(feedback) > 3 and feedback[0].remaining > feedback[-1].remaining
 
 
+@pytest.mark.parametrize('graph', [{'kinematic_model': 'gimbal', 'sim.panel_shape': 'cylinder', 'sim.panel_radius_m': 0.6}],
+                         indirect=True, ids=['gimbal-barrel'])
+def test_gimbal_bridge_follows_a_barrel_normal_and_publishes_the_tilt_error(graph):
+    gimbal = ak.Geometry(model='gimbal')
+    x, y, _ = ak.fpk(ak.HOME_Q)[:3, 3]
+    height, normal = graph.machine.panel.height_and_normal(x, y + 0.03)   # the normal leans 2.9 deg along y0
+    target = ak.pose_from_point_normal((x, y + 0.03, height + 0.004), normal, geometry=gimbal)
+    result = graph.move(mode=MoveTo.Goal.CARTESIAN, tcp_target=matrix_to_pose(target))
+    assert result.success, result.message
+    np.testing.assert_allclose(result.final_state.position[3:], (0.0, math.asin(0.05)), atol=2e-3)
+    graph.wait_for_message('tool_state', lambda m: abs(m.normality_error) < 2.5e-3, 'tool axis along the normal')
+    pose = graph.wait_for_message('tcp_pose', lambda m: True, 'tcp pose', since=time.monotonic())
+    np.testing.assert_allclose(pose_to_matrix(pose.pose)[:3, 2], normal, atol=2.5e-3)   # fpk of the gimbal
+
+
 def test_unguarded_press_without_panel_contact_stops_at_max_clamp_force(graph):
     result = graph.move_joints(acme_z=PRESS_D1_M)
     assert graph.machine.true_clamp_force_n <= 1500.0 + 300.0
@@ -436,8 +451,9 @@ def test_a_drill_left_on_by_a_silent_client_is_turned_off_after_drill_max_on_s(g
     assert f'> drill_max_on_s {DRILL_MAX_ON_S:g} s' in tool_status.message or \
         'I/O board: drill on-time limit reached' in tool_status.message
     # Not before its time: the drill was seen on for the whole limit (sim time of the tool samples).
+    # tool_state comes at 20 Hz: the first and last samples showing it on are each up to a period inside.
     on_stamps = [_stamp_s(m) for m in graph.messages('tool_state', start) if m.drill_on]
-    assert max(on_stamps) - min(on_stamps) >= DRILL_MAX_ON_S - 0.1
+    assert max(on_stamps) - min(on_stamps) >= DRILL_MAX_ON_S - 0.2
 
 
 def test_home_clears_a_fault_once_its_cause_is_gone(graph):
@@ -515,12 +531,17 @@ def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path
         g = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,
                    **params})
         try:
-            js = g.wait_for_message('joint_states', lambda m: True, 'joint states from the serial backend')
-            np.testing.assert_allclose(js.position, ak.HOME_Q, atol=1e-3)
+            # Activation commands the measured position: the servos settle on it before the drill may start.
+            def motors_still():
+                motors = g.messages('motor_states')
+                return bool(motors) and max(map(abs, motors[-1].velocity)) < 1e-4
+            g.wait_for(motors_still, 'still motors from the serial backend')
+            np.testing.assert_allclose(g.messages('motor_states')[-1].position, ak.HOME_Q, atol=1e-3)
             assert 'vacuum not attached' in g.set_bool('drill', True).message
             g.attach()
             result = g.press(700.0)
-            assert result.clamp_force >= 700.0
+            # Stopped by the board's guard on its own sample: the host's latest may be a little short of it.
+            assert result.clamp_force == pytest.approx(700.0, rel=0.05)
             assert 'nose is pressed' in g.move_joints(acme_corexy_a=0.03).message
             assert g.set_bool('drill', True).success
             assert g.trigger('stop_all').success
@@ -544,11 +565,14 @@ def test_the_shipped_params_file_configures_the_bridge_with_the_documented_defau
     top = {k: v for k, v in params.items() if not isinstance(v, dict)}
     assert BridgeSettings(**top) == BridgeSettings()
     context = rclpy.Context()
-    rclpy.init(context=context, args=['--ros-args', '--params-file', str(CONFIG), '-p', 'sim.real_time_factor:=4.0'])
+    # kinematics.yaml's /** section gives the bridge its kinematic model, as acme-cell does.
+    rclpy.init(context=context, args=['--ros-args', '--params-file', str(CONFIG), '--params-file',
+                                      str(CONFIG.with_name('kinematics.yaml')), '-p', 'sim.real_time_factor:=4.0'])
     bridge = BridgeNode(context=context, namespace=f'{NAMESPACE_PREFIX}_params')
     try:
         assert bridge.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert bridge.backend.config == SimConfig(real_time_factor=4.0)
+        assert bridge.backend.geometry == ak.Geometry(model=ak.load_config(CONFIG.with_name('kinematics.yaml')).geometry.model)
     finally:
         bridge.destroy_node()
         rclpy.shutdown(context=context)
@@ -628,3 +652,7 @@ def test_a_drill_whose_requester_goes_silent_stops_within_1_s(graph):
     assert time.monotonic() - silent_at <= 1.0
     result = _wait_future(handle.get_result_async(), 'drill result').result
     assert not result.success and 'requester silent' in result.message
+    # Latched for whoever looks next (the requester is gone), until home.
+    graph.wait_for_message('tool_state', lambda m: 'drill_requester_lost' in m.fault, 'the latched fault')
+    assert graph.trigger('home').success
+    graph.wait_for_message('tool_state', lambda m: m.fault == '', 'fault cleared by home', since=time.monotonic())

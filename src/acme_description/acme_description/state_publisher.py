@@ -11,10 +11,12 @@ on PyPI; on a ROS install it works as well: give it ``acme-description``'s outpu
 - publishes the URDF on ``robot_description`` (std_msgs/String, latched), as robot_state_publisher does.
 
 Parameters (``config/description.yaml``): ``mount_xyz_m``, ``mount_rpy_rad``, ``frame_prefix``,
-``publish_rate_hz`` (0: one /tf message per joint state). The chain follows ``config/kinematics.yaml``.
+``publish_rate_hz`` (0: one /tf message per joint state). The chain follows ``config/kinematics.yaml``,
+its ``kinematic_model`` overridden by the parameter of that name (acme-cell's ``--kinematic-model``).
 
 exit status: 0 stopped, 2 a refused parameter.
 """
+from dataclasses import replace
 import sys
 
 import numpy as np
@@ -25,6 +27,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
+import acme_kinematics as ak
 from acme_msgs_py.conversions import quaternion_from_matrix
 from acme_msgs_py.graph import run_node
 
@@ -64,6 +67,8 @@ class StatePublisher(Node):
         }
         settings = DescriptionSettings.from_mapping(values, 'state_publisher parameters')
         geometry, limits = load_kinematic_model()
+        # The graph's one switch (kinematics.yaml's /** section, or -p kinematic_model:=...).
+        geometry = replace(geometry, model=self.declare_parameter(ak.MODEL_PARAMETER, geometry.model).value)
         prefix = settings.frame_prefix
         self._joints = chain_joints(geometry, limits)
         self._frames = [(prefix + j.parent, prefix + j.child) for j in self._joints]

@@ -84,6 +84,7 @@ class FaultCode(enum.Enum):
     Z_OUT_OF_SYNC = 'z_out_of_sync'          # the four Z actuators disagree beyond tolerance
     CLAMP_LOST = 'clamp_lost'                # clamp force fell below the threshold while drilling
     DRILL_TIMEOUT = 'drill_timeout'          # the drill stayed on longer than drill_max_on_s
+    DRILL_REQUESTER_LOST = 'drill_requester_lost'   # a drill goal's client fell silent (crash, link lost)
     CONTACT_WHILE_MOVING = 'contact_while_moving'   # the nose met something during X-Y or tilt motion
     EMERGENCY_STOP = 'emergency_stop'        # the emergency-stop input (board: drill off, Z stopped, latched)
     COBOT_STOP = 'cobot_stop'                # the cobot safety input (UR safety output through the relay)
@@ -226,6 +227,9 @@ class ToolSample:
         Time of the measurement, s.
     stale : bool
         True when the backend knows these values are old.
+    normality_error_rad : float
+        Angle between the tool axis and the panel's normal under the nose, rad; NaN where the
+        backend cannot know it (the real machine has no sensor for it; the sim knows its panel).
     """
 
     drill_on: bool
@@ -233,6 +237,7 @@ class ToolSample:
     feed_at_end: bool
     stamp_s: float
     stale: bool = False
+    normality_error_rad: float = math.nan
 
 
 @dataclass(frozen=True)
