@@ -45,7 +45,8 @@ class _VersionAction(argparse.Action):
         self.package = package
 
     def __call__(self, parser, namespace, values, option_string=None):
-        parser.exit(message=version_string(self.package) + '\n')
+        print(version_string(self.package))      # on stdout, as argparse's own version action
+        parser.exit()
 
 
 def program_parser(prog, package, description, exit_codes, epilog=''):
