@@ -36,15 +36,15 @@ avc:
       latency_samples: 1
     # Gains: thesis_pp from the search of `acme-avc-compare` (5 kHz, home pose); velocity_fb from its
     # robust search over the plant set (`acme-avc-compare --robust-tune`: best worst-case step case
-    # with the stroke held to 80 % on every plant).
+    # with the stroke held to 90 % on every plant).
     thesis_pp:
       kp_vib_kg: 2.4
       kp_pos_n_m: 300.0
     velocity_fb:
-      damping_n_s_m: 375.0
-      centring_n_m: 400.0
+      damping_n_s_m: 450.0
+      centring_n_m: 156.25
       centring_damping_n_s_m: 15.625
-      highpass_hz: 8.0
+      highpass_hz: 4.8
       stroke_rate_hz: 300.0
       accel_highpass_hz: 2.0      # high-pass before the integrator: offsets, drift, gravity leave no force
       centring_integral_n_m_s: 3000.0   # integral stroke centring (gravity on the moving mass when tilted)

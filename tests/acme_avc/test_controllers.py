@@ -29,6 +29,7 @@ def _run_state_space(ss, inputs):
 def test_state_space_is_the_same_controller_as_step(controller):
     rng = np.random.default_rng(3)
     inputs = np.column_stack([rng.normal(0, 5.0, 500), rng.normal(0, 1e-3, 500)])
+    inputs[0] = 0.0  # the velocity feedback's filters start from the first readings: zero, as the model's state
     controller.reset()
     stepped = np.array([controller.step(a, s) for a, s in inputs])
     np.testing.assert_allclose(stepped, _run_state_space(controller.state_space(DT), inputs), atol=1e-9)

@@ -110,6 +110,13 @@ def test_sensor_offset_and_drift():
     assert readings == pytest.approx([1.2, 1.21, 1.22])
 
 
+def test_engaging_on_a_constant_reading_moves_no_force():
+    c = VelocityFeedbackController(450.0, 156.25, 15.625, 4.8, 300.0, DT, accel_highpass_hz=2.0)
+    # Tilted, with an offset: the accelerometer reads -1.2 m/s^2 and the mass sits 0.5 mm off centre.
+    forces = [c.step(-1.2, 5e-4) for _ in range(int(0.5 / DT))]
+    assert max(abs(f + 156.25 * 5e-4) for f in forces) < 1e-9  # only the centring spring's pull
+
+
 def test_velocity_feedback_leaves_no_force_for_an_offset_and_centres_the_stroke():
     c = VelocityFeedbackController(600.0, 125.0, 12.5, 12.8, 300.0, DT, accel_highpass_hz=2.0,
                                    centring_integral_n_m_s=3000.0)
@@ -129,6 +136,7 @@ def test_state_space_with_high_pass_and_integral_is_the_same_controller():
                                    centring_integral_n_m_s=3000.0, integral_limit_n=1e9)
     rng = np.random.default_rng(5)
     inputs = np.column_stack([rng.normal(0, 5.0, 400), rng.normal(0, 1e-3, 400)])
+    inputs[0] = 0.0  # the filters start from the first readings: zero, as the state-space model's state
     Ak, Bk, Ck, Dk = c.state_space(DT)
     x = np.zeros(Ak.shape[0])
     expected = []

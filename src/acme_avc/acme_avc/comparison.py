@@ -26,9 +26,10 @@ THESIS_GRID = {'kp_vib_kg': [-1.0, -0.3, 0.3, 1.0, 2.0, 3.0, 5.0], 'kp_pos_n_m':
 #: Coarse grid of the velocity feedback's search.
 VELOCITY_GRID = {'damping_n_s_m': [400.0, 600.0, 900.0], 'centring_n_m': [100.0, 1000.0],
                  'centring_damping_n_s_m': [10.0, 25.0], 'highpass_hz': [5.0, 10.0, 16.0]}
-#: Coarse grid of the robust (plant-set) search.
-ROBUST_GRID = {'damping_n_s_m': [300.0, 450.0, 600.0], 'centring_n_m': [125.0, 500.0, 1500.0],
-               'centring_damping_n_s_m': [12.5, 25.0], 'highpass_hz': [8.0, 12.8]}
+#: Coarse grid of the robust (plant-set) search (refined once around the best). A leaky integrator
+#: corner below 8 Hz is what buys damping per millimetre of stroke on the step.
+ROBUST_GRID = {'damping_n_s_m': [400.0, 450.0, 500.0], 'centring_n_m': [125.0, 400.0, 800.0],
+               'centring_damping_n_s_m': [12.5, 15.625, 20.0], 'highpass_hz': [6.0, 8.0, 11.0]}
 
 
 @dataclass
@@ -72,7 +73,7 @@ def tune_velocity_feedback(plant, runs, limits, stroke_rate_hz=300.0, grid=VELOC
 
 
 def tune_velocity_feedback_robust(plants, limits, stroke_rate_hz=300.0, grid=ROBUST_GRID, refine_steps=1,
-                                  fixed=None, stroke_margin=0.8):
+                                  fixed=None, stroke_margin=0.9):
     """Gain search of the velocity feedback against a set of plants: the best worst case.
 
     Each gain set is scored on the linear loop of every plant on the step case (the tone is left

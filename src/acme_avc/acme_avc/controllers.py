@@ -88,10 +88,11 @@ class VelocityFeedbackController:
     through a first-order differentiator (corner ``stroke_rate_hz``). ``k_c`` pulls the mass back to
     the centre and the integral ``k_i`` (its force held within ``integral_limit_n``, anti-windup)
     removes what remains off centre: gravity on the moving mass when the nose is tilted, which
-    :meth:`set_gravity` (from the tilts in ``joint_states``) also feeds forward. The filters start
-    from rest when the loop engages, so whatever constant the accelerometer reads then passes the
-    high-pass as a step that fades over its time constant; over ``warmup_s`` after a reset the
-    output is ramped in from zero so that this fading step moves no force.
+    :meth:`set_gravity` (from the tilts in ``joint_states``) also feeds forward. The high-pass and
+    the stroke differentiator start from the first readings after a reset, so whatever constant
+    the accelerometer reads when the loop engages (an offset, gravity) and wherever the mass then
+    sits pass no step into the integrator (on the soft centring spring such a step's force would
+    carry the mass into its stops); over ``warmup_s`` the output is also ramped in from zero.
 
     Parameters
     ----------
@@ -150,7 +151,7 @@ class VelocityFeedbackController:
     def reset(self):
         """Zero the estimates (the gravity feedforward is kept)."""
         self._v = 0.0
-        self._s_prev = 0.0
+        self._s_prev = None  # set from the first readings (see the class docstring)
         self._s_rate = 0.0
         self._y = 0.0
         self._a_prev = 0.0
@@ -159,6 +160,8 @@ class VelocityFeedbackController:
 
     def step(self, accel_m_s2, stroke_m):
         """Force command, N."""
+        if self._s_prev is None:
+            self._s_prev, self._a_prev = stroke_m, accel_m_s2
         if self._hp:
             self._y = y = self._hp * (self._y + accel_m_s2 - self._a_prev)
             self._a_prev = accel_m_s2
