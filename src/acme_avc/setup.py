@@ -25,6 +25,8 @@ setup(
             'acme-structure = acme_avc.structure_cli:main',
             'acme-stiffness-id = acme_avc.identification_cli:main',
             'acme-avc-compare = acme_avc.compare_cli:main',
+            'avc_identify = acme_avc.identify_cli:main',
+            'acme-avc-identify = acme_avc.identify_cli:main',
         ],
     },
 )

@@ -1,0 +1,357 @@
+"""Identification of the structure at the nose through the damper's own coil (pure core, no ROS).
+
+A real cell's structure is not the model: poses, clamping and wear move its modes. The damper can
+measure it. :func:`measure_frf` drives the coil with a periodic multisine (:func:`multisine`, Schroeder
+phases, amplitudes within the coil's limits and shaped so the moving mass keeps to a fraction of its
+stroke) while a centring loop (the velocity feedback's stroke terms, no skyhook damping) holds the
+mass mid-stroke, and records the two sensors the controller has: the nose accelerometer ``a`` and the
+moving-mass position ``s``. The force the damper puts on the nose is the moving mass's inertia,
+``N = -m (a + s'')``, so the structure's driving-point accelerance is
+
+    G(w) = A(w) / N(w) = A / (-m (A - w^2 S))
+
+with A and S the spectra of the two measurements against the multisine reference. Both are taken
+against the reference, whole periods, no window (a periodic excitation leaks nothing), averaged
+over the periods after the first ones (the structure's ringing at switch-on), so the loop around
+the mass, the coil's lag and the sensors' latency cancel in the ratio. The coherence of each
+measurement with the reference says where the estimate can be trusted.
+
+:func:`fit_modes` fits ``G(s) = sum_k r_k s^2 / (s^2 + 2 zeta_k w_k s + w_k^2)`` (a driving point: every
+residue ``r_k`` >= 0; one mode above the band stands for the modes beyond it) to the coherent lines:
+frequencies and damping ratios from the peaks of ``|G|``, refined by nonlinear least squares
+(``scipy.optimize.least_squares``) on the log error, with the residues solved for each trial by
+non-negative least squares (they enter linearly). :class:`ModalFit` gives the identified structure
+as a state-space model in the form :class:`~acme_avc.closed_loop.CoupledPlant` takes, so the
+controller is designed from the measurement (:func:`design_from_fit`: the velocity feedback's
+minimax gain search and the feedforward's schedule, on the identified plant alone).
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+import scipy.optimize
+import scipy.signal
+
+from .actuator import H2W_NCM01_19_050_2I
+from .closed_loop import CoupledPlant, DamperPlant
+from .comparison import ROBUST_GRID, tune_velocity_feedback_robust, with_gains
+from .controllers import VelocityFeedbackController
+from .settings import build_controllers
+
+__all__ = ['Multisine', 'multisine', 'FrfMeasurement', 'measure_frf', 'excite_simulated', 'ModalFit', 'fit_modes',
+           'identified_plant', 'design_from_fit']
+
+
+@dataclass(frozen=True)
+class Multisine:
+    """One period of a multisine: samples (N) and its lines."""
+
+    force_n: np.ndarray
+    frequencies_hz: np.ndarray
+    amplitudes_n: np.ndarray
+    dt_s: float
+
+    @property
+    def period_s(self):
+        """Length of one period, s."""
+        return len(self.force_n) * self.dt_s
+
+    @property
+    def rms_n(self):
+        """RMS force of the excitation, N."""
+        return float(np.sqrt(np.mean(np.square(self.force_n))))
+
+
+def _centring_loop(rating, centring_n_m, centring_damping_n_s_m):
+    """Stroke per coil force of the moving mass on its suspension and the centring loop, m/N (callable in Hz)."""
+    k = rating.stiffness_n_m + centring_n_m
+    c = rating.damping_n_s_m + centring_damping_n_s_m
+    m = rating.moving_mass_kg
+    return lambda f: 1.0 / np.abs(k - m * (2.0 * math.pi * f) ** 2 + 2j * math.pi * f * c)
+
+
+def multisine(dt_s, band_hz=(10.0, 400.0), period_s=2.0, rms_n=6.0, stroke_m=1.0e-3, rating=H2W_NCM01_19_050_2I,
+              centring_n_m=400.0, centring_damping_n_s_m=15.625):
+    """A Schroeder-phased multisine on every line of the band (spacing 1 / period_s).
+
+    The lines share ``rms_n`` equally, except where that would move the moving mass (on its
+    suspension and the centring loop, casing still) beyond ``stroke_m`` at any instant: the lines
+    near the suspension mode, which move it most, are scaled down until the predicted stroke peak fits.
+
+    Returns
+    -------
+    Multisine
+    """
+    n = int(round(period_s / dt_s))
+    lines = np.arange(int(math.ceil(band_hz[0] * period_s)), int(math.floor(band_hz[1] * period_s)) + 1)
+    if len(lines) < 2 or band_hz[1] >= 0.45 / dt_s or band_hz[0] <= 0.0:
+        raise ValueError(f'band_hz {band_hz}: two lines at least, above 0 and below 0.45 of the sample rate, expected')
+    frequencies = lines / (n * dt_s)
+    amplitudes = np.full(len(lines), math.sqrt(2.0 / len(lines)) * rms_n)
+    phases = -np.pi * np.arange(len(lines)) * (np.arange(len(lines)) + 1) / len(lines)  # Schroeder: low crest factor
+    stroke_per_force = _centring_loop(rating, centring_n_m, centring_damping_n_s_m)(frequencies)
+
+    def waveform(gains):
+        spectrum = np.zeros(n // 2 + 1, dtype=complex)
+        spectrum[lines] = 0.5 * n * amplitudes * gains * np.exp(1j * phases)
+        return np.fft.irfft(spectrum, n)
+
+    for _ in range(200):
+        stroke = np.max(np.abs(waveform(stroke_per_force)))
+        if stroke <= stroke_m:
+            break
+        # The lines that move the mass most are cut first, by a tenth each round.
+        amplitudes[amplitudes * stroke_per_force >= 0.7 * np.max(amplitudes * stroke_per_force)] *= 0.9
+    else:
+        raise ValueError(f'no multisine in {band_hz} Hz keeps the stroke under {stroke_m} m')
+    return Multisine(waveform(1.0), frequencies, amplitudes, dt_s)
+
+
+@dataclass
+class FrfMeasurement:
+    """The structure's driving-point accelerance along X measured through the damper.
+
+    Attributes
+    ----------
+    frequencies_hz : ndarray
+        The excitation's lines, Hz.
+    accelerance : ndarray (complex)
+        G = nose acceleration / force on the nose, (m/s^2)/N.
+    coherence : ndarray
+        Smaller of the two measurements' coherence with the reference, 0..1.
+    peak_force_n, rms_force_n, max_stroke_m : float
+        What the excitation used of the coil (command) and of the stroke.
+    periods : int
+        Periods averaged.
+    """
+
+    frequencies_hz: np.ndarray
+    accelerance: np.ndarray
+    coherence: np.ndarray
+    peak_force_n: float
+    rms_force_n: float
+    max_stroke_m: float
+    periods: int
+
+
+def _line_spectra(signal, n, lines, skip):
+    """Per period (after ``skip``) the complex amplitude of ``signal`` at the FFT bins ``lines``."""
+    periods = len(signal) // n
+    blocks = np.asarray(signal[:periods * n]).reshape(periods, n)[skip:]
+    return np.fft.rfft(blocks, axis=1)[:, lines]
+
+
+def _coherence(x, r):
+    """Coherence of per-period spectra x with the reference r (periods on axis 0)."""
+    cross = np.abs(np.sum(x * np.conj(r), axis=0)) ** 2
+    return cross / np.maximum(np.sum(np.abs(x) ** 2, axis=0) * np.sum(np.abs(r) ** 2, axis=0), 1e-300)
+
+
+def measure_frf(source, excitation, periods=8, settle_periods=2, centring_n_m=400.0, centring_damping_n_s_m=15.625,
+                stroke_rate_hz=300.0, moving_mass_kg=H2W_NCM01_19_050_2I.moving_mass_kg):
+    """Excite through the coil and estimate the structure's accelerance (see the module docstring).
+
+    Parameters
+    ----------
+    source : DamperPlant or any object with ``read() -> (accel_m_s2, stroke_m)`` and ``apply(force_n)``
+        (the hardware driver live; the simulated damper here).
+    excitation : Multisine
+    periods : int
+        Periods averaged (at least 3: the coherence needs several).
+    settle_periods : int
+        Periods run first and not used (the structure's switch-on ringing).
+
+    Returns
+    -------
+    FrfMeasurement
+    """
+    if periods < 3:
+        raise ValueError(f'periods >= 3 expected, got {periods!r}')
+    dt = excitation.dt_s
+    centring = VelocityFeedbackController(0.0, centring_n_m, centring_damping_n_s_m, 0.0, stroke_rate_hz, dt)
+    n = len(excitation.force_n)
+    total = (periods + settle_periods) * n
+    accel, stroke, command = np.empty(total), np.empty(total), np.empty(total)
+    reference = np.tile(excitation.force_n, periods + settle_periods)
+    for k in range(total):
+        a, s = source.read()
+        accel[k], stroke[k] = a, s
+        command[k] = reference[k] + centring.step(a, s)
+        source.apply(command[k])
+    lines = np.rint(excitation.frequencies_hz * excitation.period_s).astype(int)
+    R = _line_spectra(reference, n, lines, settle_periods)
+    A = _line_spectra(accel, n, lines, settle_periods)
+    S = _line_spectra(stroke, n, lines, settle_periods)
+    # Against the reference (noise-free, outside the loop): averaged transfer functions.
+    Ha = np.mean(A / R, axis=0)
+    Hs = np.mean(S / R, axis=0)
+    w = 2.0 * math.pi * excitation.frequencies_hz
+    nose_force = -moving_mass_kg * (Ha - w ** 2 * Hs)
+    used = slice(settle_periods * n, None)
+    return FrfMeasurement(excitation.frequencies_hz, Ha / nose_force, np.minimum(_coherence(A, R), _coherence(S, R)),
+                          float(np.max(np.abs(command[used]))), float(np.sqrt(np.mean(command[used] ** 2))),
+                          float(np.max(np.abs(stroke[used]))), periods)
+
+
+@dataclass
+class ModalFit:
+    """Modes fitted to a measured accelerance.
+
+    Attributes
+    ----------
+    frequencies_hz, damping_ratios, residues : ndarray
+        Per mode (the last one stands for the modes above the band), Hz, 1, (m/N)(rad/s)^2... i.e.
+        the residue r of ``r s^2 / (s^2 + 2 zeta w s + w^2)``: 1 / r is the mode's effective mass
+        at the nose, kg.
+    rms_log_error : float
+        RMS of |log(G_fit / G_measured)| over the lines used (0.1: about 10 %).
+    lines_used : int
+    """
+
+    frequencies_hz: np.ndarray
+    damping_ratios: np.ndarray
+    residues: np.ndarray
+    rms_log_error: float
+    lines_used: int
+
+    def accelerance(self, frequencies_hz):
+        """The fitted G at the frequencies, (m/s^2)/N."""
+        return _modal_sum(2.0 * math.pi * np.asarray(frequencies_hz, dtype=float), 2.0 * math.pi * self.frequencies_hz,
+                          self.damping_ratios) @ self.residues
+
+    @property
+    def effective_masses_kg(self):
+        """1 / residue per mode: the mass a single-mode model of it would have at the nose, kg."""
+        return 1.0 / np.maximum(self.residues, 1e-300)
+
+    def state_space(self):
+        """(A, B, C, D) of the identified structure: inputs nose force [Fx, Fy, Fz] (N), outputs nose
+        displacement, velocity, acceleration along x, y, z (9; only x is identified, y and z read 0)."""
+        modes = len(self.frequencies_hz)
+        A, B = np.zeros((2 * modes, 2 * modes)), np.zeros((2 * modes, 3))
+        C, D = np.zeros((9, 2 * modes)), np.zeros((9, 3))
+        for k, (f, zeta, r) in enumerate(zip(self.frequencies_hz, self.damping_ratios, self.residues)):
+            w = 2.0 * math.pi * f
+            x, v = 2 * k, 2 * k + 1
+            A[x, v] = 1.0
+            A[v, x], A[v, v] = -w * w, -2.0 * zeta * w
+            B[v, 0] = r
+            C[0, x], C[3, v] = 1.0, 1.0
+            C[6, x], C[6, v] = -w * w, -2.0 * zeta * w
+            D[6, 0] += r
+        return A, B, C, D
+
+
+def _modal_sum(w, wk, zeta):
+    """Columns s^2 / (s^2 + 2 zeta w_k s + w_k^2) per mode at s = j w."""
+    s = 1j * w[:, None]
+    return s ** 2 / (s ** 2 + 2.0 * zeta[None, :] * wk[None, :] * s + wk[None, :] ** 2)
+
+
+def _residues(w, G, weights, wk, zeta):
+    """Non-negative residues minimising the weighted error of the modal sum (they enter linearly)."""
+    basis = _modal_sum(w, wk, zeta) / np.abs(G)[:, None] * weights[:, None]
+    target = G / np.abs(G) * weights
+    matrix = np.vstack([basis.real, basis.imag])
+    residues, _ = scipy.optimize.nnls(matrix, np.concatenate([target.real, target.imag]))
+    return residues
+
+
+def fit_modes(frf, min_coherence=0.8, max_modes=6, prominence_db=4.0, initial_damping=0.01, min_share=0.01,
+              max_lines=300, max_evaluations=60):
+    """Modal parameters of a measured accelerance (see the module docstring).
+
+    Modes whose residue is under ``min_share`` of the largest are left out. The fit uses at most
+    ``max_lines`` lines (every few across the band, every one next to a resonance).
+
+    Raises
+    ------
+    ValueError
+        When too few lines are coherent, or no resonance stands out.
+    """
+    use = frf.coherence >= min_coherence
+    if use.sum() < 10:
+        raise ValueError(f'only {int(use.sum())} lines with coherence >= {min_coherence}: excite harder or longer')
+    f, G = frf.frequencies_hz[use], frf.accelerance[use]
+    w = 2.0 * math.pi * f
+    # Resonances: peaks of the dynamic compliance |G| / w^2 (the accelerance itself rises with frequency).
+    level_db = 20.0 * np.log10(np.abs(G) / w ** 2)
+    peaks, props = scipy.signal.find_peaks(level_db, prominence=prominence_db)
+    if not len(peaks):
+        raise ValueError('no resonance stands out of the measured accelerance')
+    peaks = peaks[np.argsort(props['prominences'])[::-1][:max_modes]]
+    peaks.sort()
+    step = max(1, len(f) // max_lines)
+    near = np.zeros(len(f), dtype=bool)
+    for peak in peaks:
+        near[max(0, peak - 4):peak + 5] = True
+    chosen = near | (np.arange(len(f)) % step == 0)
+    peaks = np.searchsorted(np.flatnonzero(chosen), peaks)
+    f, G, w = f[chosen], G[chosen], w[chosen]
+    weights = np.sqrt(frf.coherence[use][chosen])
+    w_above = 2.0 * math.pi * 2.0 * f[-1]  # one mode above the band: the mass line of what lies beyond
+
+    def unpack(p):
+        wk = np.concatenate([2.0 * math.pi * np.exp(p[:len(peaks)]), [w_above]])
+        zeta = np.concatenate([np.exp(p[len(peaks):]), [0.05]])
+        return wk, zeta
+
+    def error(p):
+        wk, zeta = unpack(p)
+        r = _residues(w, G, weights, wk, zeta)
+        model = _modal_sum(w, wk, zeta) @ r
+        ratio = np.log(np.maximum(np.abs(model), 1e-300) / np.abs(G))
+        phase = np.angle(model / G)
+        return np.concatenate([ratio * weights, phase * weights])
+
+    start = np.concatenate([np.log(f[peaks]), np.full(len(peaks), math.log(initial_damping))])
+    low = np.concatenate([np.log(f[peaks] * 0.9), np.full(len(peaks), math.log(1e-4))])
+    high = np.concatenate([np.log(f[peaks] * 1.1), np.full(len(peaks), math.log(0.3))])
+    solution = scipy.optimize.least_squares(error, start, bounds=(low, high), x_scale=0.1, max_nfev=max_evaluations)
+    wk, zeta = unpack(solution.x)
+    residues = _residues(w, G, weights, wk, zeta)
+    # A peak of noise gets a mode of next to no participation: left out (the band's mass line stays).
+    keep = residues >= min_share * residues[:-1].max()
+    keep[-1] = residues[-1] > 0.0
+    wk, zeta = wk[keep], zeta[keep]
+    residues = _residues(w, G, weights, wk, zeta)
+    model = _modal_sum(w, wk, zeta) @ residues
+    log_error = np.abs(np.log(model / G))
+    return ModalFit(wk / (2.0 * math.pi), zeta, residues, float(np.sqrt(np.mean(np.square(log_error)))), int(len(f)))
+
+
+def identified_plant(fit, dt_s, rating=H2W_NCM01_19_050_2I):
+    """The damper on the identified structure, as the controller design takes it (CoupledPlant)."""
+    return CoupledPlant(fit.state_space(), dt_s, rating)
+
+
+def excite_simulated(plant, settings, excitation, periods=8, settle_periods=2):
+    """:func:`measure_frf` on the simulated damper on ``plant`` (noise, latency, limiter, stops as configured)."""
+    samples = (periods + settle_periods) * len(excitation.force_n)
+    source = DamperPlant(plant, np.zeros((samples, 3)), settings.limits, settings.sensors, streamed=True)
+    return measure_frf(source, excitation, periods, settle_periods)
+
+
+def design_from_fit(fit, settings, grid=None, stroke_margin=0.9):
+    """The controller designed from the identified plant alone.
+
+    The velocity feedback's gains from the minimax search of
+    :func:`~acme_avc.comparison.tune_velocity_feedback_robust` on the one identified plant (its DC
+    path as configured), the tone feedforward's schedule designed on that plant.
+
+    Returns
+    -------
+    (settings, controller, best, searched)
+        Settings with the designed gains, the composite controller built from them, the search's
+        best LinearScore and how many gain sets it scored.
+    """
+    grid = grid or ROBUST_GRID
+    identified = identified_plant(fit, settings.dt_s)
+    fixed = {name: settings.values[f'velocity_fb.{name}']
+             for name in ('accel_highpass_hz', 'centring_integral_n_m_s', 'integral_limit_n', 'warmup_s')}
+    best, scores = tune_velocity_feedback_robust([('identified', identified)], settings.limits, grid=grid, fixed=fixed,
+                                                 stroke_margin=stroke_margin)
+    designed = with_gains(settings, 'velocity_fb', {name: best.params[name] for name in grid})
+    kind = 'velocity_fb_tone_ff'
+    controller = build_controllers(designed, identified, kinds=(kind,), plants=[identified])[kind]
+    return designed, controller, best, len(scores)
