@@ -3,7 +3,7 @@
 SHELL := /bin/bash
 VENV := .venv
 PY := $(VENV)/bin/python
-PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description acme_recorder acme_ur
+PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description acme_recorder acme_ur acme_hmi
 INTERFACE_SOURCES := $(wildcard src/acme_msgs_py/msg/*.msg src/acme_msgs_py/srv/*.srv \
 	src/acme_msgs_py/action/*.action src/acme_msgs_py/acme_msgs_py/*.py) \
 	src/acme_msgs_py/CMakeLists.txt src/acme_msgs_py/package.xml $(wildcard config/*.yaml)
@@ -11,7 +11,7 @@ ABS_VENV = $(abspath $(VENV))
 UPSTREAM_INTERFACES := tf2_msgs ur_msgs ur_dashboard_msgs
 UPSTREAM_SOURCES := $(shell find src/upstream_interfaces -type f)
 
-.PHONY: env interfaces demo test bench clean
+.PHONY: env interfaces browser demo test bench clean
 
 env: $(VENV)/.installed $(VENV)/.interfaces $(VENV)/.upstream_interfaces
 
@@ -62,7 +62,14 @@ interfaces: $(VENV)/.interfaces
 demo: env
 	$(VENV)/bin/acme-cell
 
-test: env
+# The operator panel's browser tests drive Debian's chromium through its chromedriver (nothing downloaded at run time).
+browser:
+	@if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then \
+		echo 'installing chromium and chromium-driver (apt-get) for the panel tests'; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver; \
+	fi
+
+test: env browser
 	$(PY) -m pytest tests
 
 bench: env

@@ -41,6 +41,7 @@ DEFAULTS = {
     'sim_load_case': 'drilling',
     'sim_real_time_factor': 0.0,
     'engage_on_drill': True,
+    'gravity_base_m_s2': [0.0, 0.0, -9.80665],
     'live.cpu': -1,
     'live.priority': 80,
     'live.spin_fraction': 0.6,
@@ -55,10 +56,10 @@ DEFAULTS = {
     'sensors.latency_samples': 1,
     'thesis_pp.kp_vib_kg': 2.4,
     'thesis_pp.kp_pos_n_m': 300.0,
-    'velocity_fb.damping_n_s_m': 375.0,
-    'velocity_fb.centring_n_m': 400.0,
+    'velocity_fb.damping_n_s_m': 450.0,
+    'velocity_fb.centring_n_m': 156.25,
     'velocity_fb.centring_damping_n_s_m': 15.625,
-    'velocity_fb.highpass_hz': 8.0,
+    'velocity_fb.highpass_hz': 4.8,
     'velocity_fb.stroke_rate_hz': 300.0,
     'velocity_fb.accel_highpass_hz': 2.0,
     'velocity_fb.centring_integral_n_m_s': 3000.0,
@@ -144,6 +145,9 @@ class AvcSettings:
         band = v['spindle.band_hz']
         if len(band) != 2 or not all(isinstance(f, (int, float)) for f in band) or not 1.0 <= band[0] < band[1] <= 400.0:
             raise ValueError(f'spindle.band_hz: [low, high] with 1 <= low < high <= 400 Hz expected, got {band!r}')
+        gravity = v['gravity_base_m_s2']
+        if len(gravity) != 3 or not all(isinstance(g, (int, float)) and math.isfinite(g) for g in gravity):
+            raise ValueError(f'gravity_base_m_s2: [x, y, z] in m/s^2 expected, got {gravity!r}')
         if v['sim_load_case'] not in _SIM_CASES:
             raise ValueError(f'sim_load_case: one of {_SIM_CASES} expected, got {v["sim_load_case"]!r}')
         for name, low, high in (('rate_hz', 500.0, 50000.0), ('telemetry_rate_hz', 1.0, 1000.0),
