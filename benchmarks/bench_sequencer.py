@@ -16,7 +16,7 @@
    estimate): plan time, the process's peak RSS (and its growth over the imports), and the cost of
    one action-feedback message in the middle of the job (must not grow with N).
 
-Prints the figures, then one JSON line. ``python benchmarks/bench_sequencer.py [--holes N] [--speed S]
+Prints the figures, then one JSON line. ``python benchmarks/bench_sequencer.py [--holes N] [--speed S] [--load-cell-hz 10|80]
 [--big-holes N (0: skip)] [--max-speed S] [--plan-sizes 1000,10000]``.
 """
 import argparse
@@ -32,7 +32,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 THESIS_CYCLE_S = 12.0
-TARGET_CYCLE_S = 8.0
+TARGET_CYCLE_S = 7.0     # issue 10: at 80 Hz, with the approach speed the bounded press allows
 
 
 def _rss_kib(pid):
@@ -43,7 +43,7 @@ def _rss_kib(pid):
     raise RuntimeError(f'no VmRSS for pid {pid}')
 
 
-def cycle_time(context, holes, speed, journal_dir):
+def cycle_time(context, holes, speed, journal_dir, load_cell_hz):
     """Drill ``holes`` with the in-process sequencer; returns the figures."""
     from rclpy.executors import MultiThreadedExecutor
     from rclpy.parameter import Parameter
@@ -57,7 +57,8 @@ def cycle_time(context, holes, speed, journal_dir):
     namespace = '/acme_bench'
     graph = GraphProcesses(namespace, speed, log_dir=tempfile.mkdtemp(prefix='bench-seq-'))
     graph._spawn('bridge', 'acme_hw_bridge.bridge_node', 'bridge.yaml',
-                 {'autostart': 'true', 'sim.real_time_factor': repr(float(speed))})
+                 {'autostart': 'true', 'sim.real_time_factor': repr(float(speed)),
+                  'sim.load_cell_rate_hz': repr(float(load_cell_hz))})
     graph._spawn('kinematics', 'acme_kinematics.kinematics_node', 'kinematics.yaml', {})
     sequencer = SequencerNode(cli_args=graph_ros_args([], namespace) + ['-p', 'use_sim_time:=true'], use_global_arguments=False, context=context,
                               parameter_overrides=[Parameter('journal_dir', value=str(journal_dir))])
@@ -198,6 +199,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--holes', type=int, default=20, help='holes of the sample grid for the cycle time (<= 50)')
     parser.add_argument('--speed', type=float, default=2.0, help='sim real-time factor for the cycle time')
+    parser.add_argument('--load-cell-hz', type=float, default=80.0, choices=(10.0, 80.0),
+                        help='HX711 rate of the cycle-time run: the bounded press slows to what it allows')
     parser.add_argument('--big-holes', type=int, default=1000, help='holes of the memory run')
     parser.add_argument('--max-speed', type=float, default=20.0,
                         help='sim factor of the memory run (the fastest the bridge tracks moves at on 2 cores)')
@@ -235,10 +238,10 @@ def main(argv=None):
     rclpy.init(context=context)
     try:
         with tempfile.TemporaryDirectory() as journal_dir:
-            cycle = cycle_time(context, holes, args.speed, Path(journal_dir) / 'cycle')
+            cycle = cycle_time(context, holes, args.speed, Path(journal_dir) / 'cycle', args.load_cell_hz)
             steady = sum(cycle['steady'].values())
             print(f'cycle time on {len(holes)} holes of the 5 x 10 sample grid (sim x{args.speed:g}, 5 s drilling, '
-                  f'thesis speeds):')
+                  f'thesis speeds, load cell {args.load_cell_hz:g} Hz):')
             print(f'  {cycle["cycle"]:.2f} s per hole (thesis {THESIS_CYCLE_S:.0f} s, '
                   f'target <= {TARGET_CYCLE_S:.0f} s, planner estimate {estimate.per_hole_s.mean():.2f} s)')
             for phase, seconds in cycle['means'].items():
@@ -267,6 +270,7 @@ def main(argv=None):
         'thesis_cycle_time_per_hole_s': THESIS_CYCLE_S,
         'estimated_cycle_time_per_hole_s': round(float(estimate.per_hole_s.mean()), 3),
         'sim_real_time_factor': args.speed,
+        'load_cell_rate_hz': args.load_cell_hz,
         'software_overhead_per_hole_ms': round(cycle['overhead_per_hole_s'] * 1e3, 2),
     }
     for row in scale:

@@ -47,7 +47,7 @@
       step_s: 0.0025              # physics step
       seed: 0
       initial_q: [0.076, 0.0275, 0.2395, 0.0, 0.0]   # home
-      z_speed_m_s: 0.008          # 6-10 mm/s
+      z_speed_m_s: 0.010          # 6-10 mm/s: the top, as the bounded press makes a fast approach safe
       panel_contact_d1_m: 0.030   # d1 at which the nose meets the panel at its apex (TCP z = d1 - 0.05775 m)
       panel_shape: plane          # plane | cylinder | sphere | saddle | grid (sim/panel.py)
       panel_apex_xy_m: [0.2944, 0.28547]   # panel origin (a curved shape's apex) in {0}: the TCP at home

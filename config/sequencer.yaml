@@ -30,7 +30,7 @@
     speeds:                            # planning/estimate until the bridge's machine_state gives the limits it enforces
       xy_motor_speed_m_s: 0.062        # thesis 3.7: 62 mm/s
       xy_motor_accel_m_s2: 0.5
-      z_speed_m_s: 0.008               # thesis: 6-10 mm/s
+      z_speed_m_s: 0.010               # thesis: 6-10 mm/s
       z_accel_m_s2: 1.0
       tilt_speed_rad_s: 0.5759586531581287   # 5.5 rev/min
       tilt_accel_rad_s2: 3.0

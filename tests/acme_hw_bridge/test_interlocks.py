@@ -332,5 +332,8 @@ def test_xy_moves_only_with_z_clear_of_the_last_contact(locks):
     xy = (0.0510,) + tuple(ak.xy_to_motors(0.1, 0.05)) + HOME[3:]
     with pytest.raises(CommandRefusedError, match=r'less than xy_clearance_m 2 mm above the last contact'):
         locks.check_move(lifted, xy)
+    tilted = (0.0510,) + HOME[1:3] + (0.1, 0.0)      # a tilt alone is refused the same way
+    with pytest.raises(CommandRefusedError, match=r'no X-Y or tilt motion until Z is at 0\.0520 m'):
+        locks.check_move(lifted, tilted)
     clear = make_state(q=(0.0521,) + HOME[1:], t=T0 + 0.1)
     assert locks.check_move(clear, (0.0521,) + xy[1:]).position == (0.0521,) + xy[1:]

@@ -14,7 +14,7 @@ from .test_bridge_node import LATCHED, PRESS_D1_M, TIMEOUT_S, Graph, _wait_futur
 
 @pytest.fixture
 def graph():
-    g = Graph({'machine_state_period_s': 0.5})
+    g = Graph({'machine_state_period_s': 0.5, 'sim.z_speed_m_s': 0.008})   # Z slower than the 10 mm/s allowed
     yield g
     g.close()
 
@@ -45,7 +45,7 @@ def test_a_late_subscriber_gets_the_current_state_with_the_effective_limits(grap
     msg = late[0]
     assert (msg.mode, msg.mode_name, msg.active, msg.referenced) == (MachineState.MODE_READY, 'ready', True, True)
     assert list(msg.joint_names) == list(JOINT_NAMES) and all(msg.joint_referenced)
-    # interlocks.max_velocity allows Z 10 mm/s; the sim's actuators do 8: the lower is enforced.
+    # interlocks.max_velocity allows Z 10 mm/s; these actuators do 8: the lower is enforced.
     assert list(msg.max_velocity) == pytest.approx([0.008, 0.062, 0.062, 0.5759586531581287, 0.5759586531581287])
     assert list(msg.max_acceleration) == pytest.approx([1.0, 0.5, 0.5, 3.0, 3.0])
     assert list(msg.faults) == []

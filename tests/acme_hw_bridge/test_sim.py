@@ -60,7 +60,7 @@ def test_corexy_motors_run_at_62_mm_s_and_the_carriage_follows(machine):
 def test_z_moves_at_its_configured_speed_and_tilts_at_5_5_rpm(machine):
     machine.command_joints(goal(d1=0.05, tb=0.15, ta=-0.15))
     peaks = peak_speeds(machine, 4.0)
-    assert peaks[0] == pytest.approx(0.008, rel=1e-6)
+    assert peaks[0] == pytest.approx(0.010, rel=1e-6)      # the default z_speed_m_s: the thesis' top
     assert peaks[3] == pytest.approx(5.5 * 2 * math.pi / 60, rel=1e-6)
     np.testing.assert_allclose(machine.read_state().joints.position, (0.05, HOME[1], HOME[2], 0.15, -0.15), atol=1e-12)
 

@@ -33,10 +33,10 @@ def outcomes(run):
 
 
 def test_a_small_job_drills_every_hole_once_with_the_handshake(graph, client):
-    # Jobs are planned with the speeds the bridge enforces: the lower of its interlocks.max_velocity and
-    # its drives' (the sim's Z does 8 mm/s of the 10 allowed), from its latched machine_state.
+    # Jobs are planned with the speeds the bridge enforces (the lower of its interlocks.max_velocity and
+    # its drives'), from its latched machine_state: the sim's thesis speeds.
     assert client.wait_for(lambda: graph.sequencer.bridge_speeds is not None)
-    assert graph.sequencer.bridge_speeds == ActuatorSpeeds(z_speed_m_s=0.008)
+    assert graph.sequencer.bridge_speeds == ActuatorSpeeds()
     holes = GRID[:3]
     job = job_id()
     phases = []

@@ -40,7 +40,7 @@ class ActuatorSpeeds:
 
     xy_motor_speed_m_s: float = 0.062
     xy_motor_accel_m_s2: float = 0.5
-    z_speed_m_s: float = 0.008
+    z_speed_m_s: float = 0.010
     z_accel_m_s2: float = 1.0
     tilt_speed_rad_s: float = 5.5 * 2 * math.pi / 60
     tilt_accel_rad_s2: float = 3.0

@@ -89,23 +89,33 @@ class _PlantView:
             self.avc_square_sum, self.avc_count, self.avc_states = 0.0, 0, set()
 
     def update(self, **values):
+        """Take new values. The waits poll them (every 20 ms): at a sim speed-up the topics come at hundreds
+        a second, and a wake-up for each would take the CPU the drill heartbeat and the executor need."""
         with self.condition:
             for name, value in values.items():
                 setattr(self, name, value)
             force = values.get('clamp_force_n', math.nan)
             if math.isfinite(force):
                 self.peak_clamp_force_n = max(self.peak_clamp_force_n, force)
-            if not self.drilling:
-                return
-            if math.isfinite(force):
-                self.force_sum, self.force_count = self.force_sum + force, self.force_count + 1
-            if values.get('tool') is not None and values['tool'].feed_at_end:
-                self.feed_end = True
-            avc = values.get('avc')
-            if avc is not None:
-                if math.isfinite(avc.accel_rms):
-                    self.avc_square_sum, self.avc_count = self.avc_square_sum + avc.accel_rms ** 2, self.avc_count + 1
-                self.avc_states.add('engaged' if avc.engaged else f'off{": " + avc.supervisor if avc.supervisor else ""}')
+            if self.drilling:
+                self._accumulate(values, force)
+
+    def wake(self):
+        """Wake the waits at once: a bridge answer they wait for (a few per hole) has come."""
+        with self.condition:
+            self.condition.notify_all()
+
+    def _accumulate(self, values, force):
+        """Drilling statistics (lock held)."""
+        if math.isfinite(force):
+            self.force_sum, self.force_count = self.force_sum + force, self.force_count + 1
+        if values.get('tool') is not None and values['tool'].feed_at_end:
+            self.feed_end = True
+        avc = values.get('avc')
+        if avc is not None:
+            if math.isfinite(avc.accel_rms):
+                self.avc_square_sum, self.avc_count = self.avc_square_sum + avc.accel_rms ** 2, self.avc_count + 1
+            self.avc_states.add('engaged' if avc.engaged else f'off{": " + avc.supervisor if avc.supervisor else ""}')
 
     def drilling_details(self):
         """The drilling statistics so far: mean clamp force (N), feed end, vibration RMS (m/s^2), AVC state."""
@@ -114,7 +124,6 @@ class _PlantView:
                     'feed_end_reached': self.feed_end,
                     'vibration_rms_m_s2': math.sqrt(self.avc_square_sum / self.avc_count) if self.avc_count else math.nan,
                     'avc_state': ', '.join(sorted(self.avc_states))}
-            self.condition.notify_all()
 
 
 class SequencerNode(Node):
@@ -702,7 +711,7 @@ class SequencerNode(Node):
         """Wait for a future while watching the plant: ROS-time ``timeout_s`` raising ``timeout_event``
         when that is given, else a wall-clock timeout (default the service timeout) raising BRIDGE_LOST."""
         done = threading.Event()
-        future.add_done_callback(lambda _: done.set())
+        future.add_done_callback(lambda _: (done.set(), self._plant.wake()))
         if timeout_event is not None:
             self._wait(done.is_set, timeout_s, what, job, timeout_event=timeout_event)
         else:
