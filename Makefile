@@ -11,7 +11,7 @@ ABS_VENV = $(abspath $(VENV))
 UPSTREAM_INTERFACES := tf2_msgs ur_msgs ur_dashboard_msgs
 UPSTREAM_SOURCES := $(shell find src/upstream_interfaces -type f)
 
-.PHONY: env interfaces browser demo test bench clean
+.PHONY: env interfaces browser demo test bench bench-full run-benches clean
 
 env: $(VENV)/.installed $(VENV)/.interfaces $(VENV)/.upstream_interfaces
 
@@ -72,8 +72,23 @@ browser:
 test: env browser
 	$(PY) -m pytest tests
 
-bench: env
-	@set -e; for script in benchmarks/bench_*.py; do echo "== $$script"; $(PY) $$script; done
+# make bench: every figure in about ten minutes (the live AVC loop 4 x 20 s, a 300-hole memory job);
+# make bench-full: the long runs the issues' figures quote (4 x 60 s, 1,000 holes).
+bench: env browser
+	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=300
+
+bench-full: env browser
+	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=60 MEMORY_HOLES=1000
+
+run-benches:
+	@set -e; for script in benchmarks/bench_*.py; do \
+		case $$script in \
+			*/bench_avc_live.py) args="--run-s $(LIVE_LOOP_S)";; \
+			*/bench_sequencer.py) args="--big-holes $(MEMORY_HOLES)";; \
+			*) args="";; \
+		esac; \
+		echo "== $$script $$args"; $(PY) $$script $$args; \
+	done
 
 clean:
 	rm -rf build $(VENV)

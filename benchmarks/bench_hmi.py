@@ -114,7 +114,9 @@ def main(argv=None):
         until(lambda d: state()['access']['role'] == 'engineer')
         driver.execute_script('document.getElementById("jog-speed").value = 100')
 
-        for trial in range(args.moves):
+        trial = attempts = 0
+        while trial < args.moves and attempts < 3 * args.moves:
+            attempts += 1
             tab('jog')
             start_y = state()['joints']['y_mm']
             direction = -1 if start_y > 106.0 else 1          # away from home Y, into the longer side
@@ -125,14 +127,20 @@ def main(argv=None):
             until(lambda d: not state()['joints']['moving'])
             tab('run')
             until(lambda d: d.find_element('id', 'home').is_enabled())
+            homing_from = time.monotonic()
             driver.find_element('id', 'home').click()
-            until(lambda d: watch.latest_velocity() is not None and _xy_speed(watch.joints[-1][1]) > 0.02)
+            # At speed, or (a short move on a loaded host) home already done: then try again from a new jog.
+            until(lambda d: (watch.latest_velocity() is not None and _xy_speed(watch.joints[-1][1]) > 0.02)
+                  or (time.monotonic() - homing_from > 2.0 and not state()['joints']['moving']))
+            if _xy_speed(watch.joints[-1][1]) <= 0.02:
+                continue
             clicked = time.monotonic()
             driver.find_element('id', 'stop-all').click()
             stopped = watch.first_after(watch.joints, clicked, _xy_at_rest)
             moves.append(stopped)
-            print(f'move trial {trial + 1}: X-Y at rest {stopped * 1e3:.0f} ms after the click' if stopped is not None
-                  else f'move trial {trial + 1}: X-Y never at rest')
+            trial += 1
+            print(f'move trial {trial}: X-Y at rest {stopped * 1e3:.0f} ms after the click' if stopped is not None
+                  else f'move trial {trial}: X-Y never at rest')
             until(lambda d: not state()['joints']['moving'])
 
         tab('jog')

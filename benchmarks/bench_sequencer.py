@@ -6,7 +6,7 @@
    sequencer in this one, so its software overhead per hole (wall time not spent waiting for the
    plant) is measured too. The sim runs at ``--speed`` x real time; each wall-clock latency of the
    graph costs ``speed`` times as much sim time, so keep it low for a faithful cycle time.
-2. Memory of a 1000-hole job at a high sim speed (``--max-speed``, default x20: the fastest at which
+2. Memory of a 1000-hole job (``--big-holes``; ``make bench`` runs 300) at a high sim speed (``--max-speed``, default x20: the fastest at which
    the bridge still tracks its moves on this 2-core host; every node in its own process, publish
    rates lowered): the sequencer's resident memory sampled along the job must stay flat. Drill time
    0.2 s there: the figure is about memory, not cycle time.
@@ -93,8 +93,13 @@ def memory(context, hole_count, journal_dir, speed):
     from acme_sequencer.drill_cli import DrillClient
     from acme_sequencer.poses import HolePose
 
-    rng = np.random.default_rng(7)
-    xs, ys = rng.uniform(0.20, 0.39, hole_count), rng.uniform(0.21, 0.36, hole_count)
+    # A grid over the workspace (spacing above min_hole_spacing_m: 5.4 mm for 1,000 holes), shuffled so
+    # that the planner has to order it.
+    columns = int(np.ceil(np.sqrt(hole_count * 0.19 / 0.15)))
+    rows = -(-hole_count // columns)
+    index = np.random.default_rng(7).permutation(hole_count)
+    xs = 0.20 + 0.19 * (index % columns) / max(columns - 1, 1)
+    ys = 0.21 + 0.15 * (index // columns) / max(rows - 1, 1)
     holes = [HolePose(f'M{i:04d}', (float(x), float(y), -0.02775), 0.0, 0.0) for i, (x, y) in enumerate(zip(xs, ys))]
     namespace = '/acme_bench_mem'
     # Lower publish rates (in sim time) so that the host's CPU goes into simulated time, not messages.
@@ -198,7 +203,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--holes', type=int, default=20, help='holes of the sample grid for the cycle time (<= 50)')
     parser.add_argument('--speed', type=float, default=2.0, help='sim real-time factor for the cycle time')
-    parser.add_argument('--big-holes', type=int, default=1000, help='holes of the memory run')
+    parser.add_argument('--big-holes', type=int, default=1000, help='holes of the memory run (default 1000)')
     parser.add_argument('--max-speed', type=float, default=20.0,
                         help='sim factor of the memory run (the fastest the bridge tracks moves at on 2 cores)')
     parser.add_argument('--plan-sizes', default='1000,10000', help='program sizes of the planning figures ("": skip)')
