@@ -1,7 +1,8 @@
 """Benchmark: do the AVC figures hold beyond the nominal plant and the nominal sensor?
 
-Every controller is designed on the nominal model (the feedforward's schedule over the design set)
-and then run, unchanged and told nothing, on:
+Every controller is designed on the nominal model (the feedforward's schedule over the design set;
+the thesis P+P per case searched on the nominal model as ``acme-avc-compare`` does) and then run,
+unchanged and told nothing, on:
 
 1. every plant of the set (acme_avc.plant_set: workspace corners, tilts, stiffness +-10 %, the
    Appendix C stiffnesses, damping x0.5 / x3, casing +-20 %, a worst combination): the three cases,
@@ -23,12 +24,16 @@ import time
 from acme_avc.actuator import damper_gravity_m_s2
 from acme_avc.cases import held_out_drilling, reduction, thesis_cases
 from acme_avc.closed_loop import simulate
-from acme_avc.comparison import run_one
+from acme_avc.comparison import run_one, tune_thesis
+from acme_avc.controllers import ThesisController
 from acme_avc.plant_set import plant_set
 from acme_avc.settings import AvcSettings, build_controllers, build_plant
 from acme_avc.tuning import prepare_cases
 
-KINDS = ('thesis_pp', 'thesis_pp_tone_ff', 'velocity_fb_tone_ff')
+KINDS = ('thesis_pp', 'thesis_pp_tone_ff', 'velocity_fb', 'velocity_fb_tone_ff')
+#: Column labels of the plant-set table.
+LABELS = {'thesis_pp': 'P+P', 'thesis_pp_per_case': 'P+P/case', 'thesis_pp_tone_ff': 'P+P+ff', 'velocity_fb': 'vfb',
+          'velocity_fb_tone_ff': 'vfb+ff'}
 
 
 def main():
@@ -40,20 +45,27 @@ def main():
     nominal = build_plant(settings)
     controllers = build_controllers(settings, nominal, kinds=KINDS)
     cases = [c for c in thesis_cases() if not (args.no_drilling and c.name == 'drilling')]
-    figures = {'plant_set': {}, 'dc_path': {}, 'held_out_drilling': {}}
+    per_case = {run.case.name: ThesisController(**tune_thesis(nominal, [run], settings.limits)[0].params)
+                for run in prepare_cases(nominal, cases)}
+    kinds = ('thesis_pp', 'thesis_pp_per_case') + KINDS[1:]
+    figures = {'plant_set': {}, 'dc_path': {}, 'held_out_drilling': {},
+               'thesis_pp_per_case_gains': {case: c.params() for case, c in per_case.items()}}
 
     print('1. plant set: reduction % per case (* = a limit broken); controllers designed on the nominal model')
-    print(f'{"plant":<36}' + ''.join(f'{k[:10] + "/" + c.name[:5]:>18}' for k in KINDS for c in cases))
+    print('   P+P: thesis P+P, one gain set; P+P/case: searched per case; P+P+ff: with the tone feedforward; '
+          'vfb: velocity feedback; vfb+ff: with the tone feedforward')
+    print(f'{"plant":<34}' + ''.join(f'{LABELS[k] + "/" + c.name[:5]:>15}' for k in kinds for c in cases))
     table = figures['plant_set']
     for name, plant in plant_set(settings.dt_s):
         runs = prepare_cases(plant, cases)
         row = {}
-        for kind in KINDS:
+        for kind in kinds:
             for run in runs:
-                outcome = run_one(plant, controllers[kind], run, settings)
+                controller = per_case[run.case.name] if kind == 'thesis_pp_per_case' else controllers[kind]
+                outcome = run_one(plant, controller, run, settings)
                 row[f'{kind}/{run.case.name}'] = (round(100 * outcome.reduction, 1), outcome.within_limits(settings.limits))
         table[name] = row
-        print(f'{name:<36}' + ''.join(f'{v:>17.1f}{" " if ok else "*"}' for v, ok in row.values()), flush=True)
+        print(f'{name:<34}' + ''.join(f'{v:>14.1f}{" " if ok else "*"}' for v, ok in row.values()), flush=True)
     summary = {}
     for key in next(iter(table.values())):
         values = [row[key] for row in table.values()]
@@ -88,6 +100,8 @@ def main():
     for case in held_out_drilling():
         run = prepare_cases(nominal, [case])[0]
         cells = {kind: run_one(nominal, controllers[kind], run, settings) for kind in KINDS}
+        if 'drilling' in per_case:  # the P+P searched on the tuning profile, run on one it never saw
+            cells['thesis_pp_per_case'] = run_one(nominal, per_case['drilling'], run, settings)
         figures['held_out_drilling'][case.title] = {k: (round(100 * o.reduction, 1), o.within_limits(settings.limits))
                                                     for k, o in cells.items()}
         print(f'  {case.title}: ' + ', '.join(f'{k} {100 * o.reduction:.1f} %{"" if o.within_limits(settings.limits) else "*"}'

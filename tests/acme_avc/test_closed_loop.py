@@ -81,8 +81,8 @@ def test_better_controller_beats_thesis_on_every_case_within_the_limits(plant, r
     bound = steady_tone_bound(45.0, 70.18, plant.rating, settings.limits).reduction
     for case, row in outcomes.items():
         better, thesis = row['velocity_fb_tone_ff'], row['thesis_pp']
-        # The step's 75 % needs more stroke than the plant set leaves (docs/avc.md); the tones beat the thesis.
-        assert better.reduction > (THESIS_REDUCTIONS[case] if case != 'step' else 0.7), case
+        # Ahead of the thesis' 75 / 60 / 53 % on every case, with gains designed over the plant set.
+        assert better.reduction > THESIS_REDUCTIONS[case], case
         assert better.reduction > thesis.reduction + 0.1, case
         assert better.within_limits(settings.limits) and better.saturated_samples == 0, case
         assert thesis.within_limits(settings.limits), case

@@ -101,18 +101,19 @@ def held_out_drilling(spindle_hz=loads.SPINDLE_MEASURED_HZ):
                      seed, richer) for i, (f, seed) in enumerate(((spindle_hz * 0.9, 11), (spindle_hz * 1.12, 12)))]
 
 
-def window_rms(t_s, values, onset_s):
-    """RMS of ``values`` over [onset_s, onset_s + METRIC_WINDOW_S)."""
+def window_rms(t_s, values, onset_s, window_s=METRIC_WINDOW_S):
+    """RMS of ``values`` over [onset_s, onset_s + window_s)."""
     t_s = np.asarray(t_s)
-    mask = (t_s >= onset_s - 1e-12) & (t_s < onset_s + METRIC_WINDOW_S - 1e-12)
+    mask = (t_s >= onset_s - 1e-12) & (t_s < onset_s + window_s - 1e-12)
     if not mask.any():
         raise ValueError(f'no samples in the metric window starting at {onset_s} s')
     return float(np.sqrt(np.mean(np.square(np.asarray(values)[mask]))))
 
 
-def reduction(t_s, controlled, uncontrolled, onset_s):
-    """``1 - RMS(controlled) / RMS(uncontrolled)`` over the metric window (a fraction)."""
-    base = window_rms(t_s, uncontrolled, onset_s)
+def reduction(t_s, controlled, uncontrolled, onset_s, window_s=METRIC_WINDOW_S):
+    """``1 - RMS(controlled) / RMS(uncontrolled)`` over the metric window (a fraction; a shorter
+    ``window_s`` from the same onset shows how the figure depends on it)."""
+    base = window_rms(t_s, uncontrolled, onset_s, window_s)
     if not base > 0.0 or not math.isfinite(base):
         raise ValueError(f'uncontrolled RMS must be > 0 in the window, got {base}')
-    return 1.0 - window_rms(t_s, controlled, onset_s) / base
+    return 1.0 - window_rms(t_s, controlled, onset_s, window_s) / base

@@ -1,8 +1,8 @@
 """``acme-avc-compare``: the thesis' three load cases with and without each controller.
 
 Writes per case a PNG (nose X acceleration, its spectrum in the metric window, coil force and
-stroke, uncontrolled and per controller), prints the reductions beside the thesis' figures, the
-gap of each controller to the tonal bound, the limit use, the sine case swept over the spindle band
+stroke, uncontrolled and per controller), prints the reductions beside the thesis' figures, how
+they depend on the metric window (its first 0.5, 1, 2 s), the gap of each controller to the tonal bound, the limit use, the sine case swept over the spindle band
 (55-90 Hz in 1 % steps, no frequency told to any controller; ``avc_sweep.png``), and ends with
 ONE JSON line of those figures. The thesis P+P is searched (one gain set for the three cases as
 in the thesis, and per case, within the same limits and margins) unless ``--no-tune``; it also
@@ -22,7 +22,7 @@ import numpy as np
 
 from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
-from .cases import METRIC_WINDOW_S, THESIS_REDUCTIONS, thesis_cases
+from .cases import METRIC_WINDOW_S, THESIS_REDUCTIONS, reduction, thesis_cases
 from .comparison import (ROBUST_GRID, frequency_sweep, run_cases, run_one, sweep_frequencies, tone_bounds, tune_thesis,
                          tune_velocity_feedback_robust, with_gains)
 from .controllers import ThesisController
@@ -178,6 +178,14 @@ def main(argv=None):
         row = outcomes[run.case.name]
         print(f'{run.case.name:<10}{100 * THESIS_REDUCTIONS[run.case.name]:>7.0f}%'
               + ''.join(f'{100 * row[n].reduction:>21.1f}%' for n in names))
+    windows = (0.5, 1.0, 2.0, METRIC_WINDOW_S)
+    sensitivity = {run.case.name: {n: [round(100 * reduction(run.t_s, outcomes[run.case.name][n].result.accel_x_m_s2,
+                                                             run.accel_uncontrolled_m_s2, run.case.onset_s, w), 1)
+                                       for w in windows] for n in names} for run in runs}
+    print('\nwindow sensitivity: reduction % over the first ' + ' / '.join(f'{w:g}' for w in windows)
+          + ' s from the onset')
+    for case, row in sensitivity.items():
+        print(f'  {case:<9}' + '; '.join(f'{n} ' + ' / '.join(f'{v:.1f}' for v in values) for n, values in row.items()))
     print(f'\ntonal bound (sine at {runs[1].case.spindle_hz:.2f} Hz): window {100 * window.reduction:.1f} %, '
           f'steady state {100 * steady.reduction:.1f} % (binding: {steady.binding}, coil '
           f'{steady.force_amplitude_n:.1f} N amplitude, stroke {1e3 * steady.stroke_amplitude_m:.2f} mm)')
@@ -225,6 +233,7 @@ def main(argv=None):
         'tone_bound_coil_heating_pct': {f'{t:.0f}s': round(100 * b.reduction, 2) for t, b in heating.items()},
         'tone_bound_window_within_limits': window.within_peak_and_stroke,
         'gap_to_bound_pct': {n: round(100 * g, 2) for n, g in gaps.items()},
+        'window_sensitivity_pct': {'windows_s': list(windows), **sensitivity},
         'within_limits': {run.case.name: {n: outcomes[run.case.name][n].within_limits(limits) for n in names}
                           for run in runs},
         'max_stroke_mm': {run.case.name: {n: round(1e3 * outcomes[run.case.name][n].max_stroke_m, 3) for n in names}
