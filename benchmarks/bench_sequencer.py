@@ -6,7 +6,7 @@
    sequencer in this one, so its software overhead per hole (wall time not spent waiting for the
    plant) is measured too. The sim runs at ``--speed`` x real time; each wall-clock latency of the
    graph costs ``speed`` times as much sim time, so keep it low for a faithful cycle time.
-2. Memory of a 1000-hole job at a high sim speed (``--max-speed``, default x20: the fastest at which
+2. Memory of a 1000-hole job (``--big-holes``; ``make bench`` runs 300) at a high sim speed (``--max-speed``, default x20: the fastest at which
    the bridge still tracks its moves on this 2-core host; every node in its own process, publish
    rates lowered): the sequencer's resident memory sampled along the job must stay flat. Drill time
    0.2 s there: the figure is about memory, not cycle time.
@@ -16,7 +16,7 @@
    estimate): plan time, the process's peak RSS (and its growth over the imports), and the cost of
    one action-feedback message in the middle of the job (must not grow with N).
 
-Prints the figures, then one JSON line. ``python benchmarks/bench_sequencer.py [--holes N] [--speed S]
+Prints the figures, then one JSON line. ``python benchmarks/bench_sequencer.py [--holes N] [--speed S] [--load-cell-hz 10|80]
 [--big-holes N (0: skip)] [--max-speed S] [--plan-sizes 1000,10000]``.
 """
 import argparse
@@ -32,7 +32,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 THESIS_CYCLE_S = 12.0
-TARGET_CYCLE_S = 8.0
+TARGET_CYCLE_S = 7.0     # issue 10: at 80 Hz, with the approach speed the bounded press allows
 
 
 def _rss_kib(pid):
@@ -43,7 +43,7 @@ def _rss_kib(pid):
     raise RuntimeError(f'no VmRSS for pid {pid}')
 
 
-def cycle_time(context, holes, speed, journal_dir):
+def cycle_time(context, holes, speed, journal_dir, load_cell_hz):
     """Drill ``holes`` with the in-process sequencer; returns the figures."""
     from rclpy.executors import MultiThreadedExecutor
     from rclpy.parameter import Parameter
@@ -57,7 +57,8 @@ def cycle_time(context, holes, speed, journal_dir):
     namespace = '/acme_bench'
     graph = GraphProcesses(namespace, speed, log_dir=tempfile.mkdtemp(prefix='bench-seq-'))
     graph._spawn('bridge', 'acme_hw_bridge.bridge_node', 'bridge.yaml',
-                 {'autostart': 'true', 'sim.real_time_factor': repr(float(speed))})
+                 {'autostart': 'true', 'sim.real_time_factor': repr(float(speed)),
+                  'sim.load_cell_rate_hz': repr(float(load_cell_hz))})
     graph._spawn('kinematics', 'acme_kinematics.kinematics_node', 'kinematics.yaml', {})
     sequencer = SequencerNode(cli_args=graph_ros_args([], namespace) + ['-p', 'use_sim_time:=true'], use_global_arguments=False, context=context,
                               parameter_overrides=[Parameter('journal_dir', value=str(journal_dir))])
@@ -93,8 +94,13 @@ def memory(context, hole_count, journal_dir, speed):
     from acme_sequencer.drill_cli import DrillClient
     from acme_sequencer.poses import HolePose
 
-    rng = np.random.default_rng(7)
-    xs, ys = rng.uniform(0.20, 0.39, hole_count), rng.uniform(0.21, 0.36, hole_count)
+    # A grid over the workspace (spacing above min_hole_spacing_m: 5.4 mm for 1,000 holes), shuffled so
+    # that the planner has to order it.
+    columns = int(np.ceil(np.sqrt(hole_count * 0.19 / 0.15)))
+    rows = -(-hole_count // columns)
+    index = np.random.default_rng(7).permutation(hole_count)
+    xs = 0.20 + 0.19 * (index % columns) / max(columns - 1, 1)
+    ys = 0.21 + 0.15 * (index // columns) / max(rows - 1, 1)
     holes = [HolePose(f'M{i:04d}', (float(x), float(y), -0.02775), 0.0, 0.0) for i, (x, y) in enumerate(zip(xs, ys))]
     namespace = '/acme_bench_mem'
     # Lower publish rates (in sim time) so that the host's CPU goes into simulated time, not messages.
@@ -198,7 +204,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--holes', type=int, default=20, help='holes of the sample grid for the cycle time (<= 50)')
     parser.add_argument('--speed', type=float, default=2.0, help='sim real-time factor for the cycle time')
-    parser.add_argument('--big-holes', type=int, default=1000, help='holes of the memory run')
+    parser.add_argument('--load-cell-hz', type=float, default=80.0, choices=(10.0, 80.0),
+                        help='HX711 rate of the cycle-time run: the bounded press slows to what it allows')
+    parser.add_argument('--big-holes', type=int, default=1000, help='holes of the memory run (default 1000)')
     parser.add_argument('--max-speed', type=float, default=20.0,
                         help='sim factor of the memory run (the fastest the bridge tracks moves at on 2 cores)')
     parser.add_argument('--plan-sizes', default='1000,10000', help='program sizes of the planning figures ("": skip)')
@@ -235,10 +243,10 @@ def main(argv=None):
     rclpy.init(context=context)
     try:
         with tempfile.TemporaryDirectory() as journal_dir:
-            cycle = cycle_time(context, holes, args.speed, Path(journal_dir) / 'cycle')
+            cycle = cycle_time(context, holes, args.speed, Path(journal_dir) / 'cycle', args.load_cell_hz)
             steady = sum(cycle['steady'].values())
             print(f'cycle time on {len(holes)} holes of the 5 x 10 sample grid (sim x{args.speed:g}, 5 s drilling, '
-                  f'thesis speeds):')
+                  f'thesis speeds, load cell {args.load_cell_hz:g} Hz):')
             print(f'  {cycle["cycle"]:.2f} s per hole (thesis {THESIS_CYCLE_S:.0f} s, '
                   f'target <= {TARGET_CYCLE_S:.0f} s, planner estimate {estimate.per_hole_s.mean():.2f} s)')
             for phase, seconds in cycle['means'].items():
@@ -267,6 +275,7 @@ def main(argv=None):
         'thesis_cycle_time_per_hole_s': THESIS_CYCLE_S,
         'estimated_cycle_time_per_hole_s': round(float(estimate.per_hole_s.mean()), 3),
         'sim_real_time_factor': args.speed,
+        'load_cell_rate_hz': args.load_cell_hz,
         'software_overhead_per_hole_ms': round(cycle['overhead_per_hole_s'] * 1e3, 2),
     }
     for row in scale:

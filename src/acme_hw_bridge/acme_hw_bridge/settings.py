@@ -34,6 +34,7 @@ class BridgeSettings:
     joint_state_rate_hz: float = 100.0
     status_rate_hz: float = 20.0
     diagnostics_period_s: float = 1.0
+    machine_state_period_s: float = 1.0
     max_loop_rate_hz: float = 250.0
     clock_rate_hz: float = 100.0
     goal_tolerance_m: float = 2e-4
@@ -48,7 +49,8 @@ class BridgeSettings:
         if self.kinematic_model not in ak.KINEMATIC_MODELS:
             raise ValueError(f'{ak.MODEL_PARAMETER}: expected one of {list(ak.KINEMATIC_MODELS)}, '
                              f'got {self.kinematic_model!r}')
-        for name in ('joint_state_rate_hz', 'status_rate_hz', 'diagnostics_period_s', 'max_loop_rate_hz',
+        for name in ('joint_state_rate_hz', 'status_rate_hz', 'diagnostics_period_s', 'machine_state_period_s',
+                     'max_loop_rate_hz',
                      'clock_rate_hz', 'goal_tolerance_m', 'goal_tolerance_rad', 'move_timeout_margin_s'):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):

@@ -18,9 +18,13 @@ Two graphs side by side: ``acme-cell --namespace /acme2`` (same domain, separate
 It supervises its children: SIGINT or SIGTERM stops them all (the sequencer first, the bridge last, so
 that the bridge's own safe stop, drill off and Z retracted, is the last word); a child that dies stops
 the others and ends ``acme-cell`` with status 4, naming the child and its log.
+
+``acme-cell --hmi`` starts the graph and the operator panel (``acme-hmi``, package acme_hmi) and prints
+the panel's URL; the jobs then come from the panel (placement confirmed there) until Ctrl-C.
 """
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -127,6 +131,24 @@ class GraphProcesses:
         if self.journal_dir:
             params['journal_dir'] = self.journal_dir
         self._spawn(*GRAPH_NODES[-1], params)   # the sequencer: last in GRAPH_NODES
+
+    def start_panel(self, *panel_args, timeout_s=60.0):
+        """Start the operator panel of this graph (``acme-hmi`` with ``panel_args``); returns the URL it prints."""
+        log_path = self.log_path('hmi') or Path(tempfile.mkdtemp(prefix='acme-hmi-')) / 'hmi.log'
+        start = log_path.stat().st_size if log_path.exists() else 0
+        with open(log_path, 'ab') as output:
+            process = subprocess.Popen(
+                [sys.executable, '-m', 'acme_hmi.hmi_node', '--namespace', self.namespace, *panel_args], env=self.env,
+                stdout=output, stderr=subprocess.STDOUT, start_new_session=True)
+        with self._lock:
+            self.processes['hmi'] = process
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and process.poll() is None:
+            match = re.search(r' at (http://\S+)', log_path.read_text(errors='replace')[start:])
+            if match:
+                return match[1]
+            time.sleep(0.1)
+        raise RuntimeError(f'the operator panel did not start; see {log_path}')
 
     def kill(self, name):
         """SIGKILL one node (a crash), and reap it."""
@@ -261,6 +283,8 @@ def _parse_args(argv):
     parser.add_argument('--report-dir', type=Path, default=Path('runs'), help='run report directory (default runs/)')
     parser.add_argument('--log-dir', help='node output to files here (default: a temporary directory)')
     parser.add_argument('--no-progress', action='store_true')
+    parser.add_argument('--hmi', action='store_true', help='start the operator panel and print its URL; jobs come '
+                        'from the panel until Ctrl-C (no automatic job)')
     return parser.parse_args(argv)
 
 
@@ -331,6 +355,8 @@ def main(argv=None):
               f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in {log_dir}', flush=True)
         graph.start()
         graph.watch(on_node_death)
+        if args.hmi:
+            return _serve_panel(graph, args.report_dir)
         return _drill(args, graph, holes, poses_path, log_dir, geometry, request)
     except NodeDiedError as error:
         print(f'acme-cell: {error}; stopping the other nodes', file=sys.stderr)
@@ -379,6 +405,18 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
     finally:
         client.close()
         rclpy.try_shutdown()
+
+
+def _serve_panel(graph, report_dir):
+    """``--hmi``: the graph and its operator panel until Ctrl-C (or a node's death)."""
+    try:
+        url = graph.start_panel('--report-dir', str(report_dir))
+    except RuntimeError as error:
+        print(f'acme-cell: {error}', file=sys.stderr)
+        return 3
+    print(f'acme-cell: operator panel at {url} (run jobs from it; Ctrl-C stops the cell)', flush=True)
+    while True:
+        time.sleep(1.0)
 
 
 if __name__ == '__main__':

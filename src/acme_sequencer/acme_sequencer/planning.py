@@ -40,13 +40,22 @@ class ActuatorSpeeds:
 
     xy_motor_speed_m_s: float = 0.062
     xy_motor_accel_m_s2: float = 0.5
-    z_speed_m_s: float = 0.008
+    z_speed_m_s: float = 0.010
     z_accel_m_s2: float = 1.0
     tilt_speed_rad_s: float = 5.5 * 2 * math.pi / 60
     tilt_accel_rad_s2: float = 3.0
 
     def __post_init__(self):
         _require_positive(self)
+
+    @classmethod
+    def from_joint_limits(cls, max_velocity, max_acceleration):
+        """The speeds of per-joint limits in the order (d1, LA, LB, theta4, theta5) (the bridge's
+        ``machine_state``): the slower CoreXY motor and the slower tilt."""
+        v, a = [float(x) for x in max_velocity], [float(x) for x in max_acceleration]
+        if len(v) != 5 or len(a) != 5:
+            raise ValueError(f'expected 5 joint limits each, got {len(v)} speeds and {len(a)} accelerations')
+        return cls(min(v[_LA], v[_LB]), min(a[_LA], a[_LB]), v[_Z], a[_Z], min(v[_TB], v[_TA]), min(a[_TB], a[_TA]))
 
 
 @dataclass(frozen=True)

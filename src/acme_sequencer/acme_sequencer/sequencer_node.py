@@ -6,7 +6,9 @@ Interfaces (relative to the graph's namespace, default ``/acme``):
   service release            std_srvs/Trigger             vacuum off after a job: the cobot may lift ACME
   topic   cell_handshake     acme_msgs_py/CellHandshake   transient-local; READY_FOR_PLACEMENT, ATTACHED,
                                                           DRILLING, DONE, RELEASED, FAULT
-Uses: kinematics/ipk_batch; the bridge's move_to, vacuum, drill, home and its state topics.
+Uses: kinematics/ipk_batch; the bridge's move_to, vacuum, drill, home and its state topics; jobs are
+planned with the speed limits of the bridge's latched machine_state (the ``speeds.*`` parameters until
+one arrives).
 
 Every goal is checked with batch IPK before anything moves. Faults and cancels follow the policy
 of :mod:`acme_sequencer.sequence`: drill off, Z retracted, the hole journalled, then the job stops
@@ -35,12 +37,13 @@ from acme_msgs_py.action import Drill, DrillSequence, MoveTo
 from acme_msgs_py.conversions import joint_state_to_vector
 from acme_msgs_py.graph import run_node
 from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
-from acme_msgs_py.msg import AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, ToolState, VacuumState
+from acme_msgs_py.msg import (AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, MachineState,
+                              ToolState, VacuumState)
 from acme_msgs_py.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
 from .journal import HoleJournal
-from .planning import retract_d1_m
+from .planning import ActuatorSpeeds, retract_d1_m
 from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings, software_version
@@ -86,23 +89,33 @@ class _PlantView:
             self.avc_square_sum, self.avc_count, self.avc_states = 0.0, 0, set()
 
     def update(self, **values):
+        """Take new values. The waits poll them (every 20 ms): at a sim speed-up the topics come at hundreds
+        a second, and a wake-up for each would take the CPU the drill heartbeat and the executor need."""
         with self.condition:
             for name, value in values.items():
                 setattr(self, name, value)
             force = values.get('clamp_force_n', math.nan)
             if math.isfinite(force):
                 self.peak_clamp_force_n = max(self.peak_clamp_force_n, force)
-            if not self.drilling:
-                return
-            if math.isfinite(force):
-                self.force_sum, self.force_count = self.force_sum + force, self.force_count + 1
-            if values.get('tool') is not None and values['tool'].feed_at_end:
-                self.feed_end = True
-            avc = values.get('avc')
-            if avc is not None:
-                if math.isfinite(avc.accel_rms):
-                    self.avc_square_sum, self.avc_count = self.avc_square_sum + avc.accel_rms ** 2, self.avc_count + 1
-                self.avc_states.add('engaged' if avc.engaged else f'off{": " + avc.supervisor if avc.supervisor else ""}')
+            if self.drilling:
+                self._accumulate(values, force)
+
+    def wake(self):
+        """Wake the waits at once: a bridge answer they wait for (a few per hole) has come."""
+        with self.condition:
+            self.condition.notify_all()
+
+    def _accumulate(self, values, force):
+        """Drilling statistics (lock held)."""
+        if math.isfinite(force):
+            self.force_sum, self.force_count = self.force_sum + force, self.force_count + 1
+        if values.get('tool') is not None and values['tool'].feed_at_end:
+            self.feed_end = True
+        avc = values.get('avc')
+        if avc is not None:
+            if math.isfinite(avc.accel_rms):
+                self.avc_square_sum, self.avc_count = self.avc_square_sum + avc.accel_rms ** 2, self.avc_count + 1
+            self.avc_states.add('engaged' if avc.engaged else f'off{": " + avc.supervisor if avc.supervisor else ""}')
 
     def drilling_details(self):
         """The drilling statistics so far: mean clamp force (N), feed end, vibration RMS (m/s^2), AVC state."""
@@ -111,7 +124,6 @@ class _PlantView:
                     'feed_end_reached': self.feed_end,
                     'vibration_rms_m_s2': math.sqrt(self.avc_square_sum / self.avc_count) if self.avc_count else math.nan,
                     'avc_state': ', '.join(sorted(self.avc_states))}
-            self.condition.notify_all()
 
 
 class SequencerNode(Node):
@@ -156,6 +168,9 @@ class SequencerNode(Node):
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
         self._handshake = self.create_publisher(CellHandshake, 'cell_handshake', latched)
+        #: The bridge's effective speed limits (its latched machine_state): what plans assume once known.
+        self.bridge_speeds = None
+        self.create_subscription(MachineState, 'machine_state', self._on_machine_state, latched, callback_group=state)
         # Action servers and clients are waitables that two executor threads of a reentrant group
         # can take the same request or reply from (rclpy): each gets a mutually exclusive group.
         # The execute callback runs as an executor task, outside its server's group.
@@ -238,6 +253,13 @@ class SequencerNode(Node):
         except ValueError:
             return
         self._plant.update(q=q, joints_wall_s=time.monotonic())
+
+    def _on_machine_state(self, msg):
+        try:
+            self.bridge_speeds = ActuatorSpeeds.from_joint_limits(msg.max_velocity, msg.max_acceleration)
+        except ValueError as error:
+            self.get_logger().warning(f'machine_state: limits not usable for planning ({error}); '
+                                      'planning with the speeds.* parameters')
 
     def _on_clamp(self, msg):
         self._plant.update(clamp_force_n=float('nan') if msg.stale else msg.force)
@@ -354,7 +376,10 @@ class SequencerNode(Node):
         holes = [HolePose(hole.id, (hole.pose.position.x, hole.pose.position.y, hole.pose.position.z),
                           float(q[i, TILT_A]), float(q[i, TILT_B]), hole.source, _normal_or_none(hole.normal))
                  for i, hole in enumerate(goal.holes)]
-        validated = validate_job(holes, request, self.settings, self.limits, journal.resume_decisions,
+        # Planned with the speeds the bridge enforces (its machine_state), else the speeds.* parameters.
+        settings = self.settings if self.bridge_speeds is None else \
+            replace(self.settings, speeds=self.bridge_speeds)
+        validated = validate_job(holes, request, settings, self.limits, journal.resume_decisions,
                                  reach=lambda _: (q, response.reachability))
         return validated
 
@@ -686,7 +711,7 @@ class SequencerNode(Node):
         """Wait for a future while watching the plant: ROS-time ``timeout_s`` raising ``timeout_event``
         when that is given, else a wall-clock timeout (default the service timeout) raising BRIDGE_LOST."""
         done = threading.Event()
-        future.add_done_callback(lambda _: done.set())
+        future.add_done_callback(lambda _: (done.set(), self._plant.wake()))
         if timeout_event is not None:
             self._wait(done.is_set, timeout_s, what, job, timeout_event=timeout_event)
         else:
