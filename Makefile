@@ -72,19 +72,21 @@ browser:
 test: env browser
 	$(PY) -m pytest tests
 
-# make bench: every figure in about ten minutes (the live AVC loop 4 x 20 s, a 300-hole memory job);
-# make bench-full: the long runs the issues' figures quote (4 x 60 s, 1,000 holes).
+# make bench: every figure in about ten minutes (the live AVC loop 4 x 20 s, a 300-hole memory job,
+# the AVC plant set without its drilling runs);
+# make bench-full: the long runs the issues' figures quote (4 x 60 s, 1,000 holes, drilling on the plant set).
 bench: env browser
-	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=300
+	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=300 AVC_PLANT_SET=--no-drilling
 
 bench-full: env browser
-	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=60 MEMORY_HOLES=1000
+	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=60 MEMORY_HOLES=1000 AVC_PLANT_SET=
 
 run-benches:
 	@set -e; for script in benchmarks/bench_*.py; do \
 		case $$script in \
 			*/bench_avc_live.py) args="--run-s $(LIVE_LOOP_S)";; \
 			*/bench_sequencer.py) args="--big-holes $(MEMORY_HOLES)";; \
+			*/bench_avc_robustness.py) args="$(AVC_PLANT_SET)";; \
 			*) args="";; \
 		esac; \
 		echo "== $$script $$args"; $(PY) $$script $$args; \
