@@ -72,10 +72,10 @@ browser:
 test: env browser
 	$(PY) -m pytest tests
 
-# make bench: every figure in about ten minutes (the live AVC loop 4 x 20 s, a 300-hole memory job);
+# make bench: every figure in about ten minutes (the live AVC loop 4 x 20 s, a 150-hole memory job);
 # make bench-full: the long runs the issues' figures quote (4 x 60 s, 1,000 holes).
 bench: env browser
-	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=300
+	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=150
 
 bench-full: env browser
 	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=60 MEMORY_HOLES=1000

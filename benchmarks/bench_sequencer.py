@@ -6,7 +6,7 @@
    sequencer in this one, so its software overhead per hole (wall time not spent waiting for the
    plant) is measured too. The sim runs at ``--speed`` x real time; each wall-clock latency of the
    graph costs ``speed`` times as much sim time, so keep it low for a faithful cycle time.
-2. Memory of a 1000-hole job (``--big-holes``; ``make bench`` runs 300) at a high sim speed (``--max-speed``, default x20: the fastest at which
+2. Memory of a 1000-hole job (``--big-holes``; ``make bench`` runs 150) at a high sim speed (``--max-speed``, default x20: the fastest at which
    the bridge still tracks its moves on this 2-core host; every node in its own process, publish
    rates lowered): the sequencer's resident memory sampled along the job must stay flat. Drill time
    0.2 s there: the figure is about memory, not cycle time.
