@@ -24,6 +24,9 @@ from acme_sequencer.poses import load_poses
 
 GRID = load_poses(Path(__file__).resolve().parents[2] / 'samples' / 'grid_5x10.txt')
 pytestmark = pytest.mark.timeout(240)
+# At real time, as in the cell: in this busy test process the recorder keeps up with the 80 Hz clamp force
+# there, and dropped most of it at the suite's x10 (800 samples a second of wall time).
+GRAPH_SIM_SPEED = 1.0
 
 
 def _read(directory):
@@ -82,7 +85,7 @@ def test_a_job_is_recorded_and_reads_back_as_published(graph, client, ros, tmp_p
     assert expected <= set(messages), f'missing {expected - set(messages)}'
     assert types[f'{ns}/drill_sequence/_action/feedback'] == 'acme_msgs_py/action/DrillSequence_FeedbackMessage'
     # Recorded and published clamp-force samples agree where both saw them, and that is nearly all of them
-    # (the probe and the recorder are two subscribers of one publisher; either may drop on a loaded host).
+    # (the probe and the recorder are two best-effort subscribers of one publisher; either may drop some).
     recorded = {(m.header.stamp.sec, m.header.stamp.nanosec): m.force for _, m in messages[f'{ns}/clamp_force']}
     probed = {p[:2]: p[2] for p in published}
     common = recorded.keys() & probed.keys()

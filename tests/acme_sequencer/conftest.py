@@ -41,7 +41,7 @@ def stop_process(process):
 class Graph:
     """Bridge process + in-process kinematics and sequencer nodes + a watching client."""
 
-    def __init__(self, ros, namespace, journal_dir, log_dir, sequencer_params=None):
+    def __init__(self, ros, namespace, journal_dir, log_dir, sequencer_params=None, speed=SIM_SPEED):
         from rclpy.executors import MultiThreadedExecutor
         from rclpy.parameter import Parameter
 
@@ -52,7 +52,7 @@ class Graph:
         self.namespace = namespace
         self.journal_dir = journal_dir
         log_name = f'bridge{namespace.replace("/", "_")}.log'
-        self.bridge = start_bridge(namespace, log_path=os.path.join(log_dir, log_name))
+        self.bridge = start_bridge(namespace, speed, log_path=os.path.join(log_dir, log_name))
         self.kinematics = KinematicsNode(namespace=namespace, context=ros)
         overrides = [Parameter('journal_dir', value=str(journal_dir))]
         overrides += [Parameter(k, value=v) for k, v in (sequencer_params or {}).items()]
@@ -203,11 +203,12 @@ def ros():
 
 
 @pytest.fixture(scope='module')
-def graph(ros, tmp_path_factory):
+def graph(ros, tmp_path_factory, request):
+    """One graph per module, at the module's ``GRAPH_SIM_SPEED`` if it sets one, else ``SIM_SPEED``."""
     namespace = f'/acme_t{uuid.uuid4().hex[:6]}'
     journal_dir = tmp_path_factory.mktemp('journal')
     log_dir = tmp_path_factory.mktemp('logs')
-    graph = Graph(ros, namespace, journal_dir, str(log_dir))
+    graph = Graph(ros, namespace, journal_dir, str(log_dir), speed=getattr(request.module, 'GRAPH_SIM_SPEED', SIM_SPEED))
     assert graph.client.wait_for_graph(), 'the graph did not come up'
     yield graph
     graph.close()

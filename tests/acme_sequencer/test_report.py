@@ -34,3 +34,21 @@ def test_table_and_files(tmp_path):
     assert lines[0] == 't_s,clamp_force_n,phase,hole_id'
     assert lines[1 + 45] == '4.5000,800.0,drilling,A'
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b'\x89PNG'
+
+
+def test_phases_the_client_saw_before_the_first_force_sample_take_that_sample_s_time():
+    """One time base, the bridge's: a phase seen before any clamp-force sample is not stamped with the
+    client's own clock (wall time beside the sim's, which gave `make demo` a negative cycle time)."""
+    from acme_sequencer.drill_cli import JobRun
+    run = JobRun('job')
+    run.add_event('homing', '')
+    run.add_event('positioning', 'A')
+    run.add_event('positioning', 'A')               # a repeat is one phase
+    run.add_force(12.0, 0.0)
+    run.add_event('drilling', 'A')
+    run.add_force(17.0, 700.0)
+    run.add_event('retracting', 'A')
+    assert run.events == [(12.0, 'homing', ''), (12.0, 'positioning', 'A'), (12.0, 'drilling', 'A'),
+                          (17.0, 'retracting', 'A')]
+    assert run.trace == [(12.0, 0.0), (17.0, 700.0)]
+    assert all(d >= 0.0 for durations in phase_breakdown(run.events).values() for d in durations)

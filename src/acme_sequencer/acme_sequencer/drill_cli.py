@@ -117,6 +117,28 @@ class JobRun:
     lost: bool = False      # the sequencer vanished before answering (crash): see its journal
     holes: list = field(default_factory=list)      # the program's HolePose, goal order
     identity: dict = field(default_factory=dict)   # program, program_hash, panel_id, operator
+    _untimed: list = field(default_factory=list, repr=False)   # (phase, hole_id) seen before any force sample
+
+    def add_event(self, phase, hole_id):
+        """A phase entered now, on the bridge's time base: the latest clamp-force sample's stamp.
+
+        Before the first sample the phase waits for that sample's time: the client's own clock may run
+        on another base (wall time against the sim's), which would make phase durations meaningless.
+        """
+        last = self.events[-1][1:] if self.events else (self._untimed[-1] if self._untimed else None)
+        if last == (phase, hole_id):
+            return
+        if self.trace:
+            self.events.append((self.trace[-1][0], phase, hole_id))
+        else:
+            self._untimed.append((phase, hole_id))
+
+    def add_force(self, t_s, force_n):
+        """A clamp-force sample (bridge time, s; N); the first one times the phases seen before it."""
+        self.trace.append((t_s, force_n))
+        if self._untimed:
+            self.events.extend((t_s, phase, hole_id) for phase, hole_id in self._untimed)
+            self._untimed.clear()
 
     def rows(self):
         """HoleRow per hole of the result (goal order), with the commanded and measured poses (mm, deg)."""
@@ -276,23 +298,15 @@ class DrillClient:
             with self._lock:
                 self._run = None
 
-    def _now_s(self):
-        return self.node.get_clock().now().nanoseconds * 1e-9
-
     def _on_clamp(self, msg):
         with self._lock:
             if self._run is not None and not msg.stale:
-                self._run.trace.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.force))
+                self._run.add_force(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.force)
 
     def _on_feedback(self, feedback):
         with self._lock:
-            run = self._run
-            if run is not None:
-                # On the bridge's time base, like the trace (the client's own clock may not run yet).
-                t_s = run.trace[-1][0] if run.trace else self._now_s()
-                event = (t_s, feedback.phase, feedback.hole_id)
-                if not run.events or run.events[-1][1:] != event[1:]:
-                    run.events.append(event)
+            if self._run is not None:
+                self._run.add_event(feedback.phase, feedback.hole_id)
         if self.on_feedback is not None:
             self.on_feedback(feedback)
 

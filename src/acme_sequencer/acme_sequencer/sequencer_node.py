@@ -561,15 +561,15 @@ class SequencerNode(Node):
         try:
             self._call('drill', SetBool.Request(data=False), check=False)
             self._cancel_move()
-            # The bridge refuses motion while a drill goal is still ending (its cancel was just sent):
-            # ask again until the retraction is taken or the move timeout has passed.
+            # The bridge refuses motion while a drill goal is still ending (its cancel was just sent, and
+            # a drill that reaches its time first ends without the bridge's own retraction): ask again
+            # until the retraction succeeds or the move timeout has passed.
             started_s = self._now_s()
-            handle = self._send_move(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
-            while handle is None and self._now_s() - started_s < self.settings.move_timeout_s:
+            while True:
+                result = self._move_joints(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
+                if (result is not None and result.success) or self._now_s() - started_s >= self.settings.move_timeout_s:
+                    break
                 self._wait(lambda: False, _RETRY_S, 'retraction retry', job, timeout_event=None)
-                handle = self._send_move(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
-            if handle is not None:
-                self._finish_move(job, handle, allow_refusal=True)
             self._wait(lambda: self._plant.q[Z] >= ak.HOME_Q[Z] - _AT_TARGET_M, self.settings.move_timeout_s,
                        'Z retraction', job)
         finally:
