@@ -31,6 +31,7 @@
       max_clamp_force_n: 1500.0         # every Z descent stops here at the latest (thesis: 1500-2360 N max)
       contact_force_n: 30.0             # nose counts as pressed above this
       attach_threshold_pa: 50000.0      # cup attached above this gauge vacuum
+      vacuum_hysteresis_pa: 2000.0      # ... and stays attached until this far below it (gauge noise)
       state_timeout_s: 0.25             # servo / Z / vacuum / tool samples older than this are stale
       load_cell_timeout_s: 0.0          # 0 = 3.5 HX711 sample periods, at least 0.15 s
       stuck_samples: 10                 # identical load-cell samples in a row = stuck

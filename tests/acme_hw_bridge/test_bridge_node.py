@@ -461,6 +461,23 @@ def test_a_drill_left_on_by_a_silent_client_is_turned_off_after_drill_max_on_s(g
     assert max(on_stamps) - min(on_stamps) >= DRILL_MAX_ON_S - 0.2
 
 
+# cup_3 leaks so that it holds 50 Pa above the 50 kPa attach threshold: 80 kPa - (500 + leak) Pa/s x 0.4 s.
+HOLDS_JUST_ABOVE_THRESHOLD_LEAK_PA_S = (80_000.0 - 50_050.0) / 0.4 - 500.0
+
+
+def test_a_cup_holding_just_above_the_threshold_stays_attached_through_the_gauge_noise(graph):
+    # The gauges' 100 Pa noise takes such a cup below the threshold on a third of its samples: no vacuum loss.
+    graph.watch('vacuum', 'tool_state')
+    assert graph.inject('vacuum_leak', 'cup_3', HOLDS_JUST_ABOVE_THRESHOLD_LEAK_PA_S).success
+    graph.attach()
+    start = time.monotonic()
+    time.sleep(1.5)                     # 12 s of sim time, ~240 vacuum samples published
+    vacuum, tool = graph.messages('vacuum', start), graph.messages('tool_state', start)
+    assert len(vacuum) > 100 and min(m.vacuum[2] for m in vacuum) < 50_000.0   # the noise did cross it
+    assert all(m.all_attached for m in vacuum)
+    assert [m.fault for m in tool if m.fault] == []
+
+
 def test_home_clears_a_fault_once_its_cause_is_gone(graph):
     graph.attach()
     graph.press()

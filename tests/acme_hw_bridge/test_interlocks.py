@@ -167,11 +167,25 @@ def test_vacuum_loss_counts_only_after_attachment_and_until_the_valve_closes(loc
     lost = make_state(vacuum=(79_000.0, 79_000.0, 79_000.0, 20_000.0), valve=True)
     new = locks.update(lost, [], T0)
     assert codes(new) == [(FaultCode.VACUUM_LOST, 'cup_4')]
-    assert 'cup_4: vacuum 20000 Pa below the attach threshold 50000 Pa' in new[0].message
+    assert 'cup_4: vacuum 20000 Pa below the attach threshold 50000 Pa - 2000 Pa hysteresis' in new[0].message
     assert locks.update(lost, [], T0) == []                                  # latched once
     released = make_state(vacuum=(0.0,) * 4, valve=False)
     locks.update(released, [], T0)
     assert locks.reset() == ()
+
+
+def test_an_attached_cup_lets_go_only_below_the_threshold_minus_the_hysteresis(locks):
+    # Gauge noise around the threshold (the pump-down crossing it, a leaky cup just above it) is no loss.
+    pumping = make_state(vacuum=(50_050.0, 50_100.0, 49_950.0, 50_020.0), valve=True)
+    locks.update(pumping, samples([0.0, 1.0] * 10), T0)
+    assert locks.cups_attached(pumping) == (True, True, False, True)          # not yet attached: the threshold
+    attached = make_state(vacuum=(50_080.0, 50_010.0, 50_030.0, 50_060.0), valve=True)
+    assert locks.update(attached, [], T0) == []
+    dip = make_state(vacuum=(49_900.0, 50_010.0, 48_100.0, 49_990.0), valve=True)
+    assert locks.update(dip, [], T0) == [] and all(locks.cups_attached(dip))
+    assert locks.active_faults == ()
+    lost = make_state(vacuum=(49_900.0, 50_010.0, 47_900.0, 49_990.0), valve=True)
+    assert codes(locks.update(lost, [], T0)) == [(FaultCode.VACUUM_LOST, 'cup_3')]
 
 
 def test_stuck_load_cell_is_detected_after_the_configured_count(locks):

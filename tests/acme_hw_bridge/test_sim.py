@@ -158,6 +158,14 @@ def test_vacuum_pumps_down_with_its_time_constant_and_holds_minus_the_leak(machi
     assert max(run(machine, 2.0).vacuum.vacuum_pa) < 1000.0
 
 
+def test_reading_the_same_instant_twice_gives_the_same_vacuum_sample(machine):
+    # A host polling faster than the machine steps sees the gauges' sample again, not fresh noise.
+    machine.set_vacuum(True)
+    first = run(machine, 0.39).vacuum
+    assert machine.read_state().vacuum == first
+    assert run(machine, DT).vacuum.vacuum_pa != first.vacuum_pa
+
+
 def test_per_cup_leak_rates_lower_the_vacuum_held():
     machine = SimMachine(SimConfig(cup_leak_rates_pa_s=(0.0, 0.0, 0.0, 100_000.0), vacuum_noise_pa=0.0))
     machine.set_vacuum(True)

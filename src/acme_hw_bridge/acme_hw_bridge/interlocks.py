@@ -84,6 +84,10 @@ class InterlockConfig:
         Force above which the nose counts as pressed onto the panel, N.
     attach_threshold_pa : float
         Gauge vacuum above which a cup counts as attached, Pa.
+    vacuum_hysteresis_pa : float
+        Once attached, a cup stays attached until its vacuum falls this far below
+        ``attach_threshold_pa``, Pa: gauge noise around the threshold (the pump-down crossing it, a
+        leaky cup holding just above it) is not a vacuum loss.
     state_timeout_s : float
         Age after which servo, Z, vacuum or tool samples count as stale, s.
     load_cell_timeout_s : float
@@ -124,6 +128,7 @@ class InterlockConfig:
     max_clamp_force_n: float = 1500.0
     contact_force_n: float = 30.0
     attach_threshold_pa: float = 50_000.0
+    vacuum_hysteresis_pa: float = 2_000.0
     state_timeout_s: float = 0.25
     load_cell_timeout_s: float = 0.0
     stuck_samples: int = 10
@@ -148,7 +153,7 @@ class InterlockConfig:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
                 raise ValueError(f'{name}: expected a finite value > 0, got {value!r}')
-        for name in ('clamp_hysteresis_n', 'load_cell_timeout_s'):
+        for name in ('clamp_hysteresis_n', 'vacuum_hysteresis_pa', 'load_cell_timeout_s'):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
                 raise ValueError(f'{name}: expected a finite value >= 0, got {value!r}')
@@ -254,6 +259,7 @@ class Interlocks:
         self._force_window: collections.deque[float] = collections.deque(maxlen=_NOISE_WINDOW)
         self._noise_n = 0.0
         self._vacuum_armed = False
+        self._cups_held = (False,) * len(CUP_NAMES)   # per cup: attached at the previous update
         self._drill_on_since_s: float | None = None
         self.last_contact_d1_m: float | None = None    # highest d1 of the latest contact
         self._in_contact = False
@@ -281,6 +287,7 @@ class Interlocks:
         for sample in force_samples:
             self._take_force_sample(sample)
         self._record_stamps(state)
+        self._cups_held = self.cups_attached(state) if state.vacuum.valve_open else (False,) * len(CUP_NAMES)
         self._arm_vacuum(state, now_s)
         self._time_drill(state)
         self._track_contact(state)
@@ -346,10 +353,13 @@ class Interlocks:
         return state.joints.position[0] < self.config.limits.d1_max_m - self.config.retracted_clearance_m
 
     def cups_attached(self, state: MachineState) -> tuple[bool, ...]:
-        """Per cup: vacuum above the attach threshold (False when the vacuum sensors are stale)."""
+        """Per cup: vacuum above the attach threshold, or (attached at the previous update) not yet
+        ``vacuum_hysteresis_pa`` below it; False when the vacuum sensors are stale."""
         if self.is_stale(state, Subsystem.VACUUM, self._now_s):
             return (False,) * len(CUP_NAMES)
-        return tuple(v >= self.config.attach_threshold_pa for v in state.vacuum.vacuum_pa)
+        c = self.config
+        return tuple(v >= c.attach_threshold_pa - (c.vacuum_hysteresis_pa if held else 0.0)
+                     for v, held in zip(state.vacuum.vacuum_pa, self._cups_held))
 
     def clamp_above_threshold(self, state: MachineState) -> bool:
         """Clamp force at or above the drilling threshold on a trustworthy load cell."""
@@ -566,7 +576,7 @@ class Interlocks:
                 if not ok:
                     add(FaultCode.VACUUM_LOST, Subsystem.VACUUM, name,
                         f'{name}: vacuum {vacuum:.0f} Pa below the attach threshold '
-                        f'{c.attach_threshold_pa:.0f} Pa while attached')
+                        f'{c.attach_threshold_pa:.0f} Pa - {c.vacuum_hysteresis_pa:.0f} Pa hysteresis while attached')
         spread = state.z_actuators.sync_error_m
         if spread > c.z_sync_tolerance_m:
             positions = np.asarray(state.z_actuators.position_m)

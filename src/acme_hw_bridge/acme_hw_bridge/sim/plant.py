@@ -104,6 +104,7 @@ class SimMachine:
         self._z_goal_speed = c.z_speed_m_s
         # Vacuum, drill.
         self._vacuum = np.zeros(4)
+        self._vacuum_reading = np.zeros(4)    # the gauges' latest sample (noise drawn once per step)
         self._valve_open = False
         self._extra_leak = np.zeros(4)
         self._seal_lost = np.zeros(4, dtype=bool)
@@ -269,9 +270,7 @@ class SimMachine:
             effort=(force,) + (math.nan,) * (JOINT_COUNT - 1),
             stamp_s=t)
         z = ZActuatorSample(tuple(map(float, self._z_pos)), self._guard_stopped, t)
-        noise = self._rng.normal(0.0, self.config.vacuum_noise_pa, 4)
-        vacuum = VacuumSample(tuple(float(v) for v in np.maximum(self._vacuum + noise, 0.0)),
-                              self._valve_open, t)
+        vacuum = VacuumSample(tuple(map(float, self._vacuum_reading)), self._valve_open, t)
         tool = ToolSample(self._drill_on, self._feed, self._feed >= self.config.drill_stroke_m - 1e-6, t,
                           normality_error_rad=self.contact().tilt_error_rad)
         return MachineState(t, joints, z, self._lc_latest, vacuum, tool, tuple(self._hw_faults.values()))
@@ -326,6 +325,8 @@ class SimMachine:
         decay = math.exp(-dt / tau)
         self._vacuum = np.maximum(steady + (self._vacuum - steady) * decay, 0.0)
         self._vacuum[self._seal_lost] = 0.0
+        # Sampled here, not at each read: reading the same instant twice gives the same sample.
+        self._vacuum_reading = np.maximum(self._vacuum + self._rng.normal(0.0, c.vacuum_noise_pa, 4), 0.0)
 
     def _step_drill(self, dt: float) -> None:
         c = self.config
