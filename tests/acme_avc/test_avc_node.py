@@ -82,9 +82,9 @@ def test_telemetry_and_enable_through_rclpy(graph):
     engaged = _wait_for(messages, arrived,
                         lambda m: m.engaged and m.accel_rms < 0.5 * m.accel_rms_uncontrolled, 15.0)
     assert engaged.force_rms > 1.0 and engaged.loop_rate > 0.0 and engaged.supervisor == ''
-    # The spindle frequency nobody told it (the sim's sine at 70.18 Hz), tracked from the accelerometer.
-    tracked = _wait_for(messages, arrived, lambda m: m.spindle_locked, 10.0)
-    assert tracked.spindle_frequency == pytest.approx(70.18, abs=0.3)
+    # The spindle frequency nobody told it (the sim's sine at 70.18 Hz), tracked from the accelerometer:
+    # locked, and within 0.3 Hz once its estimate has settled (the first locked estimate may be coarser).
+    _wait_for(messages, arrived, lambda m: m.spindle_locked and abs(m.spindle_frequency - 70.18) <= 0.3, 10.0)
     # Tilt B at 10 deg in joint_states (URDF names, any order): its gravity along the damper axis is fed forward.
     joints = probe.create_publisher(JointState, 'joint_states', 10)
     joints.publish(JointState(name=['acme_tilt_a', 'acme_x', 'acme_y', 'acme_z', 'acme_tilt_b'],
