@@ -3,6 +3,7 @@
 One graph (bridge process at SIM_SPEED x real time, kinematics and sequencer in this process) serves
 the module; every test starts from a cleared fault state and a job id of its own.
 """
+import json
 import math
 import threading
 import uuid
@@ -180,7 +181,8 @@ def test_a_fault_while_drilling_stops_safely_and_journals_the_hole(graph, client
     holes = GRID[4:7]
     job = job_id()
     fired = client.inject_when('drilling', 1, fault, target, delay_s=0.3)
-    run = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=QUICK_DRILL_S)
+    # 3 s of drilling (0.3 s wall at x10): the fault, injected 0.3 s after the drilling feedback, lands mid-drill.
+    run = client.drill_client.drill(holes, job, placement_confirmed=True, drill_time_s=3.0)
     assert fired.is_set()
     assert run.status == 'aborted' and not run.result.success
     result = outcomes(run)
@@ -203,9 +205,11 @@ def test_a_fault_while_drilling_stops_safely_and_journals_the_hole(graph, client
     assert outcomes(resumed) == {holes[0].hole_id: Outcome.SKIPPED, holes[1].hole_id: Outcome.UNCONFIRMED,
                                  holes[2].hole_id: Outcome.DRILLED}
     assert resumed.result.holes[1].reason.startswith('UNCONFIRMED')
-    counts = client.drill_counts(holes)
-    # The interrupted hole's drill ran only 0.3 s of sim time: its edge may fall between two tool_state samples.
-    assert counts[holes[0].hole_id] == counts[holes[2].hole_id] == 1 and counts[holes[1].hole_id] <= 1
+    # Each hole's drill came on once over both jobs, as the journal records every drill-on.
+    journal = HoleJournal(graph.journal_dir, job).path.read_text().splitlines()
+    drill_ons = [record['hole'] for record in map(json.loads, filter(str.strip, journal))
+                 if record.get('event') == 'drill_on']
+    assert sorted(drill_ons) == sorted(h.hole_id for h in holes)
 
 
 def test_cancel_while_drilling_retracts_and_records_the_hole(graph, client):

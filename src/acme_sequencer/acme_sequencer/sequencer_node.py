@@ -54,6 +54,7 @@ __all__ = ['SequencerNode', 'feedback_for', 'hole_result_msg', 'main']
 _AT_TARGET_M = 0.0005   # d1 within this of a Z target counts as there (m)
 _FIRST_TRY_WALL_S = 1.0  # wall time a service has to answer before the request is sent again (s)
 _RETRY_S = 0.1          # ROS time between two asks for a refused safing retraction (s)
+_DRILL_RUNNING = 'a drill goal is running'   # the bridge's answer to a move while its drill goal ends
 
 
 class _Interrupt(RuntimeError):
@@ -561,15 +562,15 @@ class SequencerNode(Node):
         try:
             self._call('drill', SetBool.Request(data=False), check=False)
             self._cancel_move()
-            # The bridge refuses motion while a drill goal is still ending (its cancel was just sent, and
-            # a drill that reaches its time first ends without the bridge's own retraction): ask again
-            # until the retraction succeeds or the move timeout has passed.
+            # The bridge refuses motion while a drill goal is still ending (its cancel was just sent, and a
+            # drill that reaches its time first ends without the bridge's own retraction): ask again while
+            # that is the answer, up to the move timeout.
             started_s = self._now_s()
-            while True:
-                result = self._move_joints(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
-                if (result is not None and result.success) or self._now_s() - started_s >= self.settings.move_timeout_s:
-                    break
+            result = self._move_joints(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
+            while result is not None and not result.success and _DRILL_RUNNING in result.message \
+                    and self._now_s() - started_s < self.settings.move_timeout_s:
                 self._wait(lambda: False, _RETRY_S, 'retraction retry', job, timeout_event=None)
+                result = self._move_joints(job, {Z: ak.HOME_Q[Z]}, allow_refusal=True)
             self._wait(lambda: self._plant.q[Z] >= ak.HOME_Q[Z] - _AT_TARGET_M, self.settings.move_timeout_s,
                        'Z retraction', job)
         finally:
