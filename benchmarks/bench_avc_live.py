@@ -18,6 +18,10 @@ then reads its telemetry ring every 20 ms as the node does and judges every peri
   would call a stall), the watchdog's faults (the loop is then restarted, as ``avc/enable`` does),
   the supervisor's trip if any, and the nose RMS over the uncontrolled RMS (the damper working).
 
+First, per rate, the machine's floor: a loop process set up the same way (pinned, SCHED_FIFO,
+memory locked, cores kept awake) whose period does no work at all, paced by the same sleep and
+spin. What it misses, the machine misses: no step, however fast, does better.
+
 Prints the machine (cores, kernel, PREEMPT_RT, isolated cores, RT throttling, load average), one
 line per run, then ONE JSON line. Others share this machine: the load average printed with each
 run says how alone "alone" was.
@@ -36,7 +40,8 @@ import time
 import numpy as np
 
 from acme_avc.live_loop import OVERRAN, LiveLoop
-from acme_avc.realtime import system_facts
+from acme_avc.loop import ControlLoop
+from acme_avc.realtime import make_realtime, system_facts
 from acme_avc.settings import load_settings
 from acme_msgs_py.domain import isolate_ros_domain
 
@@ -76,6 +81,47 @@ class DemoCell:
             self._process.kill()
             self._process.wait()
         self._log.close()
+
+
+class _NoWork(ControlLoop):
+    """run_live's pacing with an empty period."""
+
+    def step(self, overran=False):
+        pass
+
+
+def floor_child(rate_hz, run_s):
+    """Body of the floor process: the loop's real-time set-up and pacing, no work; prints its figures (JSON)."""
+    values = load_settings(ROOT / 'config' / 'avc.yaml', {'mode': 'live', 'rate_hz': rate_hz}).values
+    report = make_realtime(None if values['live.cpu'] < 0 else values['live.cpu'], values['live.priority'],
+                           values['live.wake_latency_us'])
+    loop = _NoWork(None, None, None, 1.0 / rate_hz)
+    starts = np.zeros(int(rate_hz * run_s), dtype=np.int64)
+
+    def on_period(start_ns, late_ns, work_ns, gap_ns, overran):
+        starts[loop.steps] = start_ns
+        loop.steps += 1
+
+    timing = loop.run_live(_Never(), max_periods=len(starts), spin_s=values['live.spin_fraction'] / rate_hz,
+                           on_period=on_period)
+    jitter = np.abs(np.diff(starts) * 1e-9 - 1.0 / rate_hz)
+    print(json.dumps({'rate_hz': round(timing.rate_hz, 1), 'periods': len(starts), 'overruns': timing.overruns,
+                      'overrun_fraction': timing.overruns / len(starts),
+                      'jitter_p50_us': round(1e6 * np.percentile(jitter, 50), 2),
+                      'jitter_p99_us': round(1e6 * np.percentile(jitter, 99), 2),
+                      'jitter_max_us': round(1e6 * jitter.max(), 1), 'realtime': report.summary()}))
+
+
+class _Never:
+    def is_set(self):
+        return False
+
+
+def floor(rate_hz, run_s):
+    """The machine's floor at a rate (see the module docstring): its figures (dict)."""
+    out = subprocess.run([sys.executable, __file__, '--floor-child', str(rate_hz), str(run_s)], capture_output=True,
+                         text=True, check=True, timeout=run_s + 120.0)
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def run(settings, run_s, background=None):
@@ -139,7 +185,11 @@ def main():
     parser.add_argument('--run-s', type=float, default=60.0, help='length of each run, s (default 60)')
     parser.add_argument('--rates', type=float, nargs='+', default=[5000.0, 10000.0], help='loop rates, Hz')
     parser.add_argument('--no-load', action='store_true', help='skip the runs under the demo cell')
+    parser.add_argument('--floor-child', nargs=2, type=float, metavar=('RATE_HZ', 'RUN_S'), help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.floor_child:
+        floor_child(*args.floor_child)
+        return
     isolate_ros_domain()
     facts = system_facts()
     print(f'machine: {facts["cpus"]} cores, kernel {facts["kernel"]}, PREEMPT_RT {"yes" if facts["preempt_rt"] else "no"}, '
@@ -148,6 +198,13 @@ def main():
     base = load_settings(ROOT / 'config' / 'avc.yaml')
     figures = {'cpu_count': facts['cpus'], 'preempt_rt': facts['preempt_rt'], 'isolated_cpus': facts['isolated_cpus'],
                'rt_runtime_us': facts['rt_runtime_us'], 'run_s': args.run_s}
+    for rate in args.rates:
+        key = f'{int(rate / 1000)}khz_floor'
+        figures[key] = result = floor(rate, args.run_s)
+        print(f'{rate / 1000:.0f} kHz floor     ({args.run_s:.0f} s, a period doing nothing): achieved {result["rate_hz"]:.1f} Hz, '
+              f'overruns {result["overruns"]} of {result["periods"]} ({100 * result["overrun_fraction"]:.3f} %), '
+              f'jitter p50 {result["jitter_p50_us"]:.1f} / p99 {result["jitter_p99_us"]:.1f} / max '
+              f'{result["jitter_max_us"]:.0f} us')
     conditions = [('alone', False)] + ([] if args.no_load else [('demo_cell', True)])
     with tempfile.TemporaryDirectory(prefix='bench-avc-live-') as directory:
         for condition, loaded in conditions:

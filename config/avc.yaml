@@ -23,6 +23,9 @@ avc:
       stall_periods: 50           # no period for this long: amplifier off, loop killed, fault latched
                                   # (this VM stops the loop for up to ~20 ms; PREEMPT_RT + isolated core: 5)
       start_timeout_s: 60.0       # the loop process must run this long after the node starts
+      wake_latency_us: -1         # >= 0: while the loop runs no core idles deeper than this (PM QoS,
+                                  # /dev/cpu_dma_latency, root): 0 on a dedicated real-time host; on
+                                  # this VM polling vCPUs get the VM stopped for 25 ms, hence -1 (off)
     sim_load_case: drilling       # sim mode load while engaged: drilling | sine | step | none
     sim_real_time_factor: 0.0     # sim pacing: 0 = as fast as possible, 1 = real time
     limits:

@@ -4,6 +4,7 @@ only on request)."""
 import json
 import os
 import signal
+import struct
 import subprocess
 import sys
 import time
@@ -97,6 +98,27 @@ def test_a_dead_loop_is_a_latched_fault(live):
     # Killed, the process stops making periods before it is reaped: either is reported, both latch.
     assert live.fault.startswith(('loop_died: loop process exited with status -9', 'loop_stalled: no period'))
     assert not live.amplifier_enabled
+
+
+def _wake_latency_request_us():
+    """The kernel's PM QoS CPU latency request now (the least of all held), us."""
+    fd = os.open('/dev/cpu_dma_latency', os.O_RDONLY)
+    try:
+        return struct.unpack('=i', os.read(fd, 4))[0]
+    finally:
+        os.close(fd)
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason='the PM QoS device is root-only (the report warns instead)')
+def test_asked_to_the_loop_keeps_the_cores_awake_while_it_lives_and_no_longer():
+    loop = LiveLoop(AvcSettings.from_flat({**SETTINGS, 'live.wake_latency_us': 0}))
+    try:
+        assert 'cores wake within 0 us' in loop.wait_running()
+        assert _wake_latency_request_us() == 0
+    finally:
+        loop.close()
+    # The request went with the process: the cores idle as deep as they like again.
+    _wait(lambda: _wake_latency_request_us() > 0, 5.0, 'the PM QoS request released')
 
 
 def test_a_disabled_amplifier_drives_no_force():

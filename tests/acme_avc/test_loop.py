@@ -1,4 +1,4 @@
-"""The node's control loop core: idle until engaged, ramps in, reports the spindle it tracks, takes the
+"""The node's control loop core: idle until engaged, engages bumplessly into a running vibration, ramps in, reports the spindle it tracks, takes the
 gravity of a tilt, and the live loop measures its timing."""
 import math
 import threading
@@ -33,7 +33,10 @@ def test_idle_until_engaged_then_damps(parts):
     loop.set_engaged(True)
     for _ in range(4000):
         loop.step()
-    loop.snapshot()
+    # Engaged into the sine already running: the velocity estimate, settled while the coil was off,
+    # passes no drift to the soft centring spring (from a reset it drove the mass into its stops).
+    engaging = loop.snapshot()
+    assert not engaging.stroke_at_stop and engaging.supervisor == ''
     for _ in range(2000):
         loop.step()
     engaged = loop.snapshot()

@@ -94,6 +94,13 @@ class VelocityFeedbackController:
     sits pass no step into the integrator (on the soft centring spring such a step's force would
     carry the mass into its stops); over ``warmup_s`` the output is also ramped in from zero.
 
+    Engaging into a vibration already running (the spindle on before the coil) needs more: started
+    from a reset, the high-pass reads the acceleration of that instant as its offset and integrates
+    its opposite, a drift of up to 0.3 m/s of velocity estimate (130 N at full gain) that drove the
+    mass into its stops within 45 ms. So while the coil is off the loop calls :meth:`observe`, which
+    runs the estimates on the readings without an output, and :meth:`engage` then restarts only the
+    output side (ramp, integral): the velocity estimate is settled the moment the coil comes on.
+
     Parameters
     ----------
     damping_n_s_m : float
@@ -158,8 +165,17 @@ class VelocityFeedbackController:
         self._integral = 0.0
         self._ramp = 0.0 if self.warmup_s else 1.0
 
-    def step(self, accel_m_s2, stroke_m):
-        """Force command, N."""
+    def engage(self):
+        """Restart the output (ramp, integral) with the estimates kept: the coil comes on (see the class docstring)."""
+        self._integral = 0.0
+        self._ramp = 0.0 if self.warmup_s else 1.0
+
+    def observe(self, accel_m_s2, stroke_m):
+        """Run the estimates on one sample while the coil is off (no output, no integral)."""
+        self._estimate(accel_m_s2, stroke_m)
+
+    def _estimate(self, accel_m_s2, stroke_m):
+        """Update the velocity estimate and the stroke rate; return them."""
         if self._s_prev is None:
             self._s_prev, self._a_prev = stroke_m, accel_m_s2
         if self._hp:
@@ -170,6 +186,11 @@ class VelocityFeedbackController:
         self._v = v = self._alpha * self._v + self.dt_s * y
         self._s_rate = s_rate = self._beta * self._s_rate + self._g * (stroke_m - self._s_prev)
         self._s_prev = stroke_m
+        return v, s_rate
+
+    def step(self, accel_m_s2, stroke_m):
+        """Force command, N."""
+        v, s_rate = self._estimate(accel_m_s2, stroke_m)
         force = self.damping_n_s_m * v - self.centring_n_m * stroke_m - self.centring_damping_n_s_m * s_rate
         if self.centring_integral_n_m_s:
             limit = self.integral_limit_n / self.centring_integral_n_m_s
@@ -460,6 +481,22 @@ class CompositeController:
     def reset(self):
         """Reset both parts and the feedback's mean square."""
         self.feedback.reset()
+        self._restart()
+
+    def observe(self, accel_m_s2, stroke_m):
+        """While the coil is off: the feedback's estimates run if it has any (see VelocityFeedbackController)."""
+        if hasattr(self.feedback, 'observe'):
+            self.feedback.observe(accel_m_s2, stroke_m)
+
+    def engage(self):
+        """The coil comes on: the feedback's output restarts (its estimates kept), the feedforward from reset."""
+        if hasattr(self.feedback, 'engage'):
+            self.feedback.engage()
+        else:
+            self.feedback.reset()
+        self._restart()
+
+    def _restart(self):
         self.feedforward.reset()
         self._fb_ms = 0.0
         self._cross = 0.0

@@ -221,7 +221,8 @@ def _run(channel, settings):
     sys.setswitchinterval(5e-5)  # the builder gives the interpreter back within a fraction of a period
     stop = _StopFlag(words)
     signal.signal(signal.SIGTERM, lambda *_: setattr(stop, 'signalled', True))
-    report = make_realtime(None if values['live.cpu'] < 0 else values['live.cpu'], values['live.priority'])
+    report = make_realtime(None if values['live.cpu'] < 0 else values['live.cpu'], values['live.priority'],
+                           values['live.wake_latency_us'])
     channel.set_text('report', report.summary())
     reason = ['']
 

@@ -105,7 +105,9 @@ class ControlLoop:
         ``force_saturated``, ``at_stop``, ``thermal_rms_n``, ``fresh``.
 
     While the supervisor is off or tripped the controller is not stepped (an adaptive feedforward
-    whose output is not applied would wind up) and it restarts from reset when engaged.
+    whose output is not applied would wind up): a controller with estimates ``observe``s the readings
+    and is ``engage``d when the supervisor engages (bumpless: its estimates are settled on the
+    vibration already running); one without is reset then.
     supervisor : Supervisor
     dt_s : float
         Control period, s.
@@ -170,10 +172,12 @@ class ControlLoop:
             accel, stroke = src.read()
             if self.supervisor.state in _IDLE:
                 self._idle = True
+                if hasattr(self._controller, 'observe'):
+                    self._controller.observe(accel, stroke)
                 command = 0.0
             else:
                 if self._idle:
-                    self._controller.reset()
+                    getattr(self._controller, 'engage', self._controller.reset)()
                     self._idle = False
                 command = self._controller.step(accel, stroke)
             gain = self.supervisor.update(accel, stroke, src.at_stop, src.fresh, overran)

@@ -9,7 +9,15 @@
    late (needs CAP_IPC_LOCK or a large enough memlock limit);
 4. collect, ``gc.freeze()`` and ``gc.disable()``: the loop allocates only short-lived floats,
    which reference counting frees, so a collector pass (milliseconds) would only add jitter;
-5. ``PR_SET_PDEATHSIG``: the kernel sends SIGTERM to the loop if the node that started it dies.
+5. ``PR_SET_PDEATHSIG``: the kernel sends SIGTERM to the loop if the node that started it dies;
+6. on request (``wake_latency_us`` >= 0), a PM QoS request on ``/dev/cpu_dma_latency`` (as
+   ``cyclictest`` makes): while the loop process lives, no core enters an idle state slower to
+   leave than that. On a dedicated real-time host this keeps deep C-states from delaying the
+   loop's wake-ups. On this VM it does harm: idle vCPUs then poll instead of halting, the VM
+   spends its CPU share on polling and the host stops it for up to 25 ms (the 2 kHz live loop's
+   watchdog tripped in 3 runs of 6 with the request held, in none of 6 without), hence off by
+   default. The kernel drops the request when the file closes, i.e. when the process exits,
+   however it exits.
 
 It also notes what this kernel offers for hard real time: a PREEMPT_RT kernel
 (``/sys/kernel/realtime``), isolated cores (``/sys/devices/system/cpu/isolated``) and RT throttling
@@ -21,11 +29,14 @@ from dataclasses import dataclass, field
 import gc
 import os
 import signal
+import struct
 
 __all__ = ['RealtimeReport', 'make_realtime', 'default_cpu', 'system_facts']
 
 _MCL_CURRENT, _MCL_FUTURE = 1, 2
 _PR_SET_PDEATHSIG = 1
+_PM_QOS_DEVICE = '/dev/cpu_dma_latency'
+_pm_qos_requests = []  # open files hold their request for the life of the process
 
 
 @dataclass
@@ -37,12 +48,14 @@ class RealtimeReport:
     priority: int = 0
     memory_locked: bool = False
     gc_frozen: bool = False
+    wake_latency_us: int = -1
     warnings: list = field(default_factory=list)
 
     def summary(self):
         """One line for a log."""
         text = (f'cpu {self.cpu}, {self.policy} priority {self.priority}, memory '
-                f'{"locked" if self.memory_locked else "NOT locked"}, gc {"frozen" if self.gc_frozen else "running"}')
+                f'{"locked" if self.memory_locked else "NOT locked"}, gc {"frozen" if self.gc_frozen else "running"}'
+                + (f', cores wake within {self.wake_latency_us} us' if self.wake_latency_us >= 0 else ''))
         return text + ''.join(f'; WARNING: {w}' for w in self.warnings)
 
 
@@ -73,7 +86,22 @@ def default_cpu():
     return allowed[-1]
 
 
-def make_realtime(cpu=None, priority=80):
+def hold_wake_latency(latency_us):
+    """Ask the kernel to keep every core's idle exit within ``latency_us`` while this process lives.
+
+    Returns None when the request is held, else why not (a sentence). The request is a file held
+    open (see the module docstring, step 6).
+    """
+    try:
+        fd = os.open(_PM_QOS_DEVICE, os.O_WRONLY)
+    except OSError as error:
+        return f'no PM QoS request on {_PM_QOS_DEVICE} ({error.strerror}; needs root): idle cores may wake late'
+    os.write(fd, struct.pack('=i', int(latency_us)))
+    _pm_qos_requests.append(fd)
+    return None
+
+
+def make_realtime(cpu=None, priority=80, wake_latency_us=-1):
     """Make the calling process a real-time loop as far as the system allows (see the module docstring).
 
     Parameters
@@ -82,6 +110,9 @@ def make_realtime(cpu=None, priority=80):
         Core to pin to (default: :func:`default_cpu`). A negative value leaves the affinity alone.
     priority : int
         SCHED_FIFO priority, 1..99; 0 keeps SCHED_OTHER on purpose (no warning).
+    wake_latency_us : int
+        Longest idle exit latency allowed to every core while the process lives, us (-1: the
+        system's default, no request).
 
     Returns
     -------
@@ -111,6 +142,12 @@ def make_realtime(cpu=None, priority=80):
     else:
         report.warnings.append(f'mlockall failed ({os.strerror(ctypes.get_errno())}; needs CAP_IPC_LOCK or a memlock '
                                'limit): page faults can stall the loop')
+    if wake_latency_us >= 0:
+        refused = hold_wake_latency(wake_latency_us)
+        if refused:
+            report.warnings.append(refused)
+        else:
+            report.wake_latency_us = int(wake_latency_us)
     gc.collect()
     gc.freeze()
     gc.disable()

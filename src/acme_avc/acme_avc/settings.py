@@ -47,6 +47,7 @@ DEFAULTS = {
     'live.spin_fraction': 0.6,
     'live.stall_periods': 50,
     'live.start_timeout_s': 60.0,
+    'live.wake_latency_us': -1,
     'limits.peak_force_n': 66.8,
     'limits.continuous_force_n': 22.3,
     'limits.thermal_window_s': 1.0,
@@ -159,7 +160,7 @@ class AvcSettings:
             raise ValueError(f'live.cpu: -1 (automatic) or one of this machine\'s cores {cores} expected, '
                              f'got {v["live.cpu"]!r}')
         for name, low, high in (('live.priority', 0, 99), ('live.spin_fraction', 0.0, 0.8), ('live.stall_periods', 2, 10000),
-                                ('live.start_timeout_s', 1.0, 600.0)):
+                                ('live.start_timeout_s', 1.0, 600.0), ('live.wake_latency_us', -1, 100000)):
             if not low <= v[name] <= high:
                 raise ValueError(f'{name}: value in [{low}, {high}] expected, got {v[name]!r}')
         try:
