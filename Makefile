@@ -72,9 +72,9 @@ browser:
 test: env browser
 	$(PY) -m pytest tests
 
-# make bench: every figure in about ten minutes (the live AVC loop 4 x 20 s, a 150-hole memory job,
+# make bench: every figure in about 15 minutes on 2 cores (the live AVC loop 6 x 20 s, a 150-hole memory job,
 # the AVC plant set without its drilling runs);
-# make bench-full: the long runs the issues' figures quote (4 x 60 s, 1,000 holes, drilling on the plant set).
+# make bench-full: the long runs the issues' figures quote (6 x 60 s, 1,000 holes, drilling on the plant set).
 bench: env browser
 	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=150 AVC_PLANT_SET=--no-drilling
 
