@@ -3,6 +3,7 @@
 The sim runs faster than real time (``sim.real_time_factor``) and the panel sits close under the
 retracted nose (``sim.panel_contact_d1_m``) so that a whole press-and-drill takes well under a second.
 """
+import contextlib
 import math
 import threading
 import time
@@ -537,8 +538,9 @@ def test_deactivate_retracts_and_reactivate_resumes(graph):
 
 
 # ====================================================================== same node, serial backend
-def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path):
-    """Backend-independence: the node's commands and interlocks on the serial path (ptys)."""
+@contextlib.contextmanager
+def serial_graph(tmp_path):
+    """(Graph, devices): the bridge on its serial backend, the emulated devices on real ptys, a panel under the nose."""
     import dataclasses
     from acme_hw_bridge.serial.emulators.testing import emulated_machine
 
@@ -549,33 +551,40 @@ def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path
             value = getattr(devices.config, field.name)
             plain = list(value) if isinstance(value, tuple) else getattr(value, 'item', lambda: value)()
             params[f'serial.{field.name}'] = plain     # ROS parameters take no numpy scalars
-        # Real time on a shared, loaded host: staleness is tested on the sim; here only the command paths.
-        g = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,
-                   **params})
+        # Real time on a shared, loaded host: staleness is tested on the sim; on the serial path the
+        # command paths and the board's guarantees.
+        graph = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,
+                       **params})
         try:
-            # Configure referenced the servos against their hard stops (their position is not known
-            # at open) and went home.
-            state = g.wait_for_message('machine_state', lambda m: True, 'machine state')
-            assert state.referenced and state.mode_name == 'ready', state
-            # Activation commands the measured position: the servos settle on it before the drill may start.
-            def motors_still():
-                motors = g.messages('motor_states')
-                return bool(motors) and max(map(abs, motors[-1].velocity)) < 1e-4
-            g.wait_for(motors_still, 'still motors from the serial backend')
-            np.testing.assert_allclose(g.messages('motor_states')[-1].position, ak.HOME_Q, atol=1e-3)
-            assert 'vacuum not attached' in g.set_bool('drill', True).message
-            g.attach()
-            result = g.press(700.0)
-            # Stopped by the board's guard on its own sample: the host's latest may be a little short of it.
-            assert result.clamp_force == pytest.approx(700.0, rel=0.05)
-            assert 'nose is pressed' in g.move_joints(acme_corexy_a=0.03).message
-            assert g.set_bool('drill', True).success
-            assert g.trigger('stop_all').success
-            g.wait_for(lambda: not devices.io_board.drill_valve and devices.io_board.z_target_m >= D1_MAX_M - 1e-6,
-                       'drill off and Z retracting on the I/O board')
-            assert 'sim backend' in g.inject('seal_loss', 'cup_1').message
+            yield graph, devices
         finally:
-            g.close()
+            graph.close()
+
+
+def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path):
+    """Backend-independence: the node's commands and interlocks on the serial path (ptys)."""
+    with serial_graph(tmp_path) as (g, devices):
+        # Configure referenced the servos against their hard stops (their position is not known
+        # at open) and went home.
+        state = g.wait_for_message('machine_state', lambda m: True, 'machine state')
+        assert state.referenced and state.mode_name == 'ready', state
+        # Activation commands the measured position: the servos settle on it before the drill may start.
+        def motors_still():
+            motors = g.messages('motor_states')
+            return bool(motors) and max(map(abs, motors[-1].velocity)) < 1e-4
+        g.wait_for(motors_still, 'still motors from the serial backend')
+        np.testing.assert_allclose(g.messages('motor_states')[-1].position, ak.HOME_Q, atol=1e-3)
+        assert 'vacuum not attached' in g.set_bool('drill', True).message
+        g.attach()
+        result = g.press(700.0)
+        # Stopped by the board's guard on its own sample: the host's latest may be a little short of it.
+        assert result.clamp_force == pytest.approx(700.0, rel=0.05)
+        assert 'nose is pressed' in g.move_joints(acme_corexy_a=0.03).message
+        assert g.set_bool('drill', True).success
+        assert g.trigger('stop_all').success
+        g.wait_for(lambda: not devices.io_board.drill_valve and devices.io_board.z_target_m >= D1_MAX_M - 1e-6,
+                   'drill off and Z retracting on the I/O board')
+        assert 'sim backend' in g.inject('seal_loss', 'cup_1').message
 
 
 # ====================================================================== shipped configuration

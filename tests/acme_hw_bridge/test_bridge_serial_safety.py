@@ -1,34 +1,20 @@
 """What the I/O board guarantees with the whole bridge above it (serial backend, emulators on real ptys,
 real rclpy): a hung control loop trips the board's watchdog; the safety inputs stop and latch."""
-import dataclasses
 import time
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
 from acme_hw_bridge.serial.dynamixel import HardwareError
-from acme_hw_bridge.serial.emulators.testing import emulated_machine
 from acme_msgs_py.msg import MachineState
 
-from .test_bridge_node import D1_MAX_M, FAST_HOMING, PANEL_D1_M, Graph
+from .test_bridge_node import D1_MAX_M, PANEL_D1_M, serial_graph
 
 
-@pytest.fixture
-def serial_graph(tmp_path):
-    with emulated_machine(tmp_path, dynamixel_homing_speed=FAST_HOMING) as devices:
-        devices.io_board.set_physics(contact_height_m=PANEL_D1_M)
-        params = {}
-        for field in dataclasses.fields(devices.config):
-            value = getattr(devices.config, field.name)
-            plain = list(value) if isinstance(value, tuple) else getattr(value, 'item', lambda: value)()
-            params[f'serial.{field.name}'] = plain     # ROS parameters take no numpy scalars
-        # Real time on a shared, loaded host: staleness is tested on the sim; here the board's guarantees.
-        graph = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,
-                       **params})
-        try:
-            yield graph, devices
-        finally:
-            graph.close()
+@pytest.fixture(name='serial_graph')
+def serial_graph_fixture(tmp_path):
+    with serial_graph(tmp_path) as parts:
+        yield parts
 
 
 def drilling(graph, devices):
