@@ -23,6 +23,8 @@ avc:
       stall_periods: 50           # no period for this long: amplifier off, loop killed, fault latched
                                   # (this VM stops the loop for up to ~20 ms; PREEMPT_RT + isolated core: 5)
       start_timeout_s: 60.0       # the loop process must run this long after the node starts
+      sim_plant: nominal          # plant-set variant the simulated damper (this repo's stand-in for the
+                                  # amplifier and accelerometer driver) runs on; the controllers keep the model
     sim_load_case: drilling       # sim mode load while engaged: drilling | sine | step | none
     sim_real_time_factor: 0.0     # sim pacing: 0 = as fast as possible, 1 = real time
     limits:

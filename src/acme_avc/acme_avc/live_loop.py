@@ -9,6 +9,12 @@ amplifier enable. The loop process (:func:`run_loop_process`) makes itself real 
 (:func:`acme_avc.realtime.make_realtime`: pinned core, SCHED_FIFO, locked memory, frozen gc) and
 runs :meth:`ControlLoop.run_live <acme_avc.loop.ControlLoop.run_live>`.
 
+Identification (``acme-avc-identify --live``): an ``excitation`` command makes the loop process swap
+its controller for a :class:`~acme_avc.plant_id.Excitation` (the multisine built off the real-time
+path, by the same helper thread as new gains) and back; engaged, the multisine plays at the loop's
+period through the supervisor, and each telemetry record carries the sample played and the
+sensors as the loop read them (:func:`excitation_record` turns records into what the estimator takes).
+
 Fail safe: a watchdog thread in the node (SCHED_FIFO, off the loop's core) checks the heartbeat
 and the process. A loop that died
 (any exit while it should run) or stalled (no period for ``live.stall_periods`` periods) gets the
@@ -33,20 +39,25 @@ from multiprocessing import shared_memory
 
 import numpy as np
 
+from . import plant_id
 from .closed_loop import DamperPlant
 from .loop import LoopSnapshot, build_sim_loop
+from .plant_set import plant_variants
 from .realtime import default_cpu, make_realtime
 from .settings import AvcSettings, build_controllers, build_plant
 from .shm_ring import Ring, ring_bytes
 
 __all__ = ['LiveLoop', 'LoopChannel', 'GatedDamper', 'TELEMETRY', 'OVERRAN', 'SATURATED', 'AT_STOP', 'SPINDLE_LOCKED',
-           'run_loop_process']
+           'excitation_record', 'run_loop_process']
 
-#: One record per period, loop -> node. Times in ns (CLOCK_MONOTONIC), the rest SI.
+#: One record per period, loop -> node. Times in ns (CLOCK_MONOTONIC), the rest SI. ``period``: periods
+#: run before this one; ``accel_measured``, ``stroke_measured``: the sensors as the loop read them;
+#: ``sample``, ``excitation``: the multisine sample an Excitation played and its force (-1, NaN: none).
 TELEMETRY = np.dtype([('start_ns', '<i8'), ('late_ns', '<i8'), ('work_ns', '<i8'), ('gap_ns', '<i8'),
                       ('accel', '<f8'), ('accel_uncontrolled', '<f8'), ('stroke', '<f8'), ('force', '<f8'),
                       ('force_rms', '<f8'), ('gain', '<f8'), ('spindle_hz', '<f8'), ('gravity', '<f8'),
-                      ('flags', '<u8')])
+                      ('flags', '<u8'), ('period', '<u8'), ('accel_measured', '<f8'), ('stroke_measured', '<f8'),
+                      ('sample', '<i8'), ('excitation', '<f8')])
 #: flags bits of a TELEMETRY record.
 OVERRAN, SATURATED, AT_STOP, SPINDLE_LOCKED = 1, 2, 4, 8
 #: One JSON message, node -> loop.
@@ -148,10 +159,17 @@ class LoopChannel:
 class GatedDamper(DamperPlant):
     """The simulated damper behind an amplifier whose enable is ``enable[0]`` (a shared-memory word).
 
-    Disabled, the coil gets no current: every command is applied as 0 N.
+    Disabled, the coil gets no current: every command is applied as 0 N. ``measured`` is the last
+    :meth:`read` (what a hardware driver knows of its sensors).
     """
 
     enable = (1,)
+    measured = (math.nan, math.nan)
+
+    def read(self):
+        """(accel_m_s2, stroke_m) as measured; kept in ``measured``."""
+        self.measured = super().read()
+        return self.measured
 
     def apply(self, command_n):
         """Apply the command if the amplifier is enabled, else 0 N."""
@@ -172,10 +190,35 @@ class _StopFlag:
 
 
 def _build_loop(settings):
+    """(the model the controllers are built on, the loop on the simulated damper on ``live.sim_plant``)."""
     plant = build_plant(settings)
     kind = settings.values['controller']
     controller = build_controllers(settings, plant, kinds=(kind,))[kind]
-    return plant, build_sim_loop(settings, plant, controller, source_type=GatedDamper)
+    name = settings.values['live.sim_plant']
+    hardware = plant if name == 'nominal' else next(v for v in plant_variants() if v.name == name).plant(settings.dt_s)
+    return plant, build_sim_loop(settings, hardware, controller, source_type=GatedDamper)
+
+
+def _excitation(settings, spec):
+    """The Excitation an ``excitation`` command asks for (keys band_hz, period_s, rms_n, stroke_m)."""
+    return plant_id.Excitation(plant_id.multisine(settings.dt_s, tuple(spec['band_hz']), spec['period_s'],
+                                                  spec['rms_n'], spec['stroke_m']))
+
+
+def excitation_record(records):
+    """The telemetry records of an excitation run as the estimator's ExcitationRecord.
+
+    A record follows its predecessor when its period number is the next one and the previous
+    period did not overrun (an overrun drops the deadlines it missed: a lost period); it is at
+    full gain when the supervisor applied the command whole.
+    """
+    period = records['period'].astype(np.int64)
+    follows = np.ones(len(records), dtype=bool)
+    follows[1:] = np.diff(period) == 1
+    follows &= (records['flags'] & OVERRAN) == 0
+    return plant_id.ExcitationRecord(records['sample'], records['excitation'] * records['gain'],
+                                     records['accel_measured'], records['stroke_measured'], records['force'],
+                                     follows, records['gain'] >= 1.0)
 
 
 def run_loop_process(channel_name, capacity, settings):
@@ -203,19 +246,37 @@ def _run(channel, settings):
     channel.set_text('controller', loop.controller.name)
     # Controllers are rebuilt from new settings by a thread started before going real time: it
     # keeps SCHED_OTHER and every core, and the loop swaps the result in at a period boundary.
+    # An excitation (identification) replaces the controller until it is stopped; gains that
+    # arrive meanwhile replace the controller it goes back to.
     requests = queue.SimpleQueue()
 
     current = [settings]
+    standing = [loop.controller]
 
     def builder():
         while True:
-            changes = requests.get()
-            if changes is None:
+            request = requests.get()
+            if request is None:
                 return
-            current[0] = new_settings = AvcSettings.from_flat({**current[0].values, **changes})
-            kind = new_settings.values['controller']
-            loop.replace_controller(build_controllers(new_settings, plant, kinds=(kind,))[kind])
-            channel.set_text('controller', kind)
+            what, value = request
+            if what == 'settings':
+                current[0] = new_settings = AvcSettings.from_flat({**current[0].values, **value})
+                kind = new_settings.values['controller']
+                standing[0] = build_controllers(new_settings, plant, kinds=(kind,))[kind]
+                if loop.controller.name != plant_id.Excitation.name:
+                    loop.replace_controller(standing[0])
+                    channel.set_text('controller', kind)
+            elif value is None:
+                loop.replace_controller(standing[0])
+                channel.set_text('controller', standing[0].name)
+            else:
+                try:
+                    excitation = _excitation(current[0], value)
+                except (KeyError, TypeError, ValueError) as error:
+                    channel.set_text('controller', f'{standing[0].name} (excitation refused: {error})')
+                    continue
+                loop.replace_controller(excitation)
+                channel.set_text('controller', excitation.name)
 
     threading.Thread(target=builder, name='avc_controller_builder', daemon=True).start()
     sys.setswitchinterval(5e-5)  # the builder gives the interpreter back within a fraction of a period
@@ -229,9 +290,12 @@ def _run(channel, settings):
         spindle_hz, locked = loop.spindle()
         flags = (OVERRAN if overran else 0) | (SATURATED if source.force_saturated else 0) | (
             AT_STOP if source.at_stop else 0) | (SPINDLE_LOCKED if locked else 0)
+        controller = loop.controller
+        accel, stroke = source.measured
         telemetry.put(start_ns, late_ns, work_ns, gap_ns, source.accel_m_s2, source.accel_uncontrolled_m_s2,
-                       source.stroke_m, source.force_n, source.thermal_rms_n, supervisor.gain, spindle_hz,
-                       loop.gravity_axis_m_s2, flags)
+                      source.stroke_m, source.force_n, source.thermal_rms_n, supervisor.gain, spindle_hz,
+                      loop.gravity_axis_m_s2, flags, loop.steps - 1, accel, stroke,
+                      getattr(controller, 'sample', -1), getattr(controller, 'reference_n', math.nan))
         words[_W_HEARTBEAT] = loop.steps
         if supervisor.reason != reason[0]:
             reason[0] = supervisor.reason
@@ -241,7 +305,9 @@ def _run(channel, settings):
                 if 'engage' in command:
                     loop.set_engaged(command['engage'], clear_trip=command.get('clear_trip', False))
                 if 'settings' in command:
-                    requests.put(command['settings'])
+                    requests.put(('settings', command['settings']))
+                if 'excitation' in command:
+                    requests.put(('excitation', command['excitation']))
                 if 'gravity' in command:
                     loop.set_gravity(command['gravity'])
 
@@ -441,6 +507,32 @@ class LiveLoop:
         with self._lock:
             return self.fault == '' and self.channel is not None and self.channel.send({'gravity': self._gravity})
 
+    def start_excitation(self, band_hz, period_s, rms_n, stroke_m, timeout_s=10.0):
+        """Swap the loop's controller for an Excitation of :func:`~acme_avc.plant_id.multisine`'s arguments
+        (it plays once engaged); blocks until the loop has it. Raises RuntimeError if refused or not in time."""
+        self._send({'excitation': {'band_hz': list(band_hz), 'period_s': period_s, 'rms_n': rms_n,
+                                   'stroke_m': stroke_m}})
+        self._wait_controller(lambda name: name == plant_id.Excitation.name or 'excitation refused' in name, timeout_s)
+        if self.channel.text('controller') != plant_id.Excitation.name:
+            raise RuntimeError(f'avc loop: {self.channel.text("controller")}')
+
+    def stop_excitation(self, timeout_s=10.0):
+        """Back to the configured controller (disengage first); blocks until the loop has it."""
+        self._send({'excitation': None})
+        self._wait_controller(lambda name: name != plant_id.Excitation.name, timeout_s)
+
+    def _wait_controller(self, done, timeout_s):
+        end = time.monotonic() + timeout_s
+        while not done(self.channel.text('controller')):
+            if self.fault or time.monotonic() > end:
+                raise RuntimeError(f'avc loop did not swap its controller: {self.fault or "time-out"}')
+            time.sleep(0.005)
+
+    @property
+    def reason(self):
+        """The latched loop fault, else the supervisor's reason ('' while all is well)."""
+        return self.fault or (self.channel.text('reason') if self.channel is not None else '')
+
     def replace_settings(self, settings):
         """New gains: the loop process rebuilds its controller from ``settings`` (checked by the caller).
 
@@ -476,7 +568,7 @@ class LiveLoop:
         jitter = float(np.percentile(np.abs(periods - self._dt_ns * 1e-9), 99)) if len(periods) else math.nan
         rms = (lambda x: float(np.sqrt(np.mean(np.square(x)))) if len(x) else math.nan)
         last = records[-1] if len(records) else None
-        reason = self.fault or (channel.text('reason') if channel is not None else '')
+        reason = self.reason
         return LoopSnapshot(
             engaged=bool(last is not None and last['gain'] > 0.0 and not self.fault),
             controller=channel.text('controller') if channel is not None else self._settings.values['controller'],

@@ -1,11 +1,15 @@
 """Identification of the structure at the nose through the damper's own coil (pure core, no ROS).
 
 A real cell's structure is not the model: poses, clamping and wear move its modes. The damper can
-measure it. :func:`measure_frf` drives the coil with a periodic multisine (:func:`multisine`, Schroeder
-phases, amplitudes within the coil's limits and shaped so the moving mass keeps to a fraction of its
-stroke) while a centring loop (the velocity feedback's stroke terms, no skyhook damping) holds the
-mass mid-stroke, and records the two sensors the controller has: the nose accelerometer ``a`` and the
-moving-mass position ``s``. The force the damper puts on the nose is the moving mass's inertia,
+measure it. :class:`Excitation`, a controller like the others, drives the coil with a periodic
+multisine (:func:`multisine`, Schroeder phases, amplitudes within the coil's limits and shaped so the
+moving mass keeps to a fraction of its stroke) while a centring loop (the velocity feedback's stroke
+terms, no skyhook damping) holds the mass mid-stroke. It plays in process on the simulated damper
+(:func:`measure_frf`) or in the live loop process at its period (:mod:`acme_avc.live_loop`, read back
+from its telemetry ring); either way the record (:class:`ExcitationRecord`: per period the sample of
+the multisine played, the two sensors the controller has, the nose accelerometer ``a`` and the
+moving-mass position ``s``, and whether the period followed its predecessor without a lost period)
+goes to one estimator, :func:`frf_from_record`. The force the damper puts on the nose is the moving mass's inertia,
 ``N = -m (a + s'')``, so the structure's driving-point accelerance is
 
     G(w) = A(w) / N(w) = A / (-m (A - w^2 S))
@@ -15,6 +19,13 @@ against the reference, whole periods, no window (a periodic excitation leaks not
 over the periods after the first ones (the structure's ringing at switch-on), so the loop around
 the mass, the coil's lag and the sensors' latency cancel in the ratio. The coherence of each
 measurement with the reference says where the estimate can be trusted.
+
+A lost period (a live loop that overran its deadline, a record the reader lost, the supervisor's
+gain off full) breaks the sample spacing: the record is cut there into contiguous segments, a
+multisine period that holds a break is not used, and in each segment the first periods are
+skipped as the structure's settling (``settle_periods`` at switch-on, ``settle_after_break`` after a
+break: on hardware the coil held its command a period too long, a glitch the lightly damped modes
+ring with for seconds).
 
 :func:`fit_modes` fits ``G(s) = sum_k r_k s^2 / (s^2 + 2 zeta_k w_k s + w_k^2)`` (a driving point: every
 residue ``r_k`` >= 0; one mode above the band stands for the modes beyond it) to the coherent lines:
@@ -38,8 +49,9 @@ from .comparison import ROBUST_GRID, tune_velocity_feedback_robust, with_gains
 from .controllers import VelocityFeedbackController
 from .settings import build_controllers
 
-__all__ = ['Multisine', 'multisine', 'FrfMeasurement', 'measure_frf', 'excite_simulated', 'ModalFit', 'fit_modes',
-           'identified_plant', 'design_from_fit']
+__all__ = ['Multisine', 'multisine', 'Excitation', 'ExcitationRecord', 'FrfMeasurement', 'usable_periods',
+           'frf_from_record', 'measure_frf', 'excite_simulated', 'ModalFit', 'fit_modes', 'identified_plant',
+           'design_from_fit']
 
 
 @dataclass(frozen=True)
@@ -107,6 +119,70 @@ def multisine(dt_s, band_hz=(10.0, 400.0), period_s=2.0, rms_n=6.0, stroke_m=1.0
     return Multisine(waveform(1.0), frequencies, amplitudes, dt_s)
 
 
+class Excitation:
+    """The multisine plus a centring loop, as a controller (``reset``, ``step``, ``name``) any loop can run.
+
+    After each :meth:`step`, ``sample`` is the index of the multisine sample it played (0 after a
+    reset) and ``reference_n`` that sample's force: the loop records them beside its sensors.
+    """
+
+    name = 'excitation'
+
+    def __init__(self, excitation, centring_n_m=400.0, centring_damping_n_s_m=15.625, stroke_rate_hz=300.0):
+        self.excitation = excitation
+        self._force = excitation.force_n.tolist()  # floats: a loop period indexes one
+        self._centring = VelocityFeedbackController(0.0, centring_n_m, centring_damping_n_s_m, 0.0, stroke_rate_hz,
+                                                    excitation.dt_s)
+        self.reset()
+
+    def reset(self):
+        """Back to the multisine's first sample, centring loop from rest."""
+        self._centring.reset()
+        self._next = 0
+        self.sample = -1
+        self.reference_n = math.nan
+
+    def set_gravity(self, gravity_axis_m_s2):
+        """Gravity along the damper axis: the centring loop feeds the moving mass's weight forward."""
+        self._centring.set_gravity(gravity_axis_m_s2)
+
+    def step(self, accel_m_s2, stroke_m):
+        """Force command: the next multisine sample plus the centring loop's, N."""
+        self.sample = k = self._next
+        self._next = k + 1 if k + 1 < len(self._force) else 0
+        self.reference_n = self._force[k]
+        return self.reference_n + self._centring.step(accel_m_s2, stroke_m)
+
+
+@dataclass
+class ExcitationRecord:
+    """Per period of an excitation run: what :func:`frf_from_record` needs (arrays of one length).
+
+    Attributes
+    ----------
+    sample : ndarray (int)
+        Index of the multisine sample played (-1: none).
+    reference_n : ndarray
+        That sample's force as applied (times the supervisor's gain), N.
+    accel_m_s2, stroke_m : ndarray
+        The sensors as the loop read them.
+    force_n : ndarray
+        Force the coil was commanded after the limiter, N.
+    follows : ndarray (bool)
+        The period came one period after the previous record's (False: a lost period before it).
+    full : ndarray (bool)
+        The supervisor's gain was full (the excitation applied as played).
+    """
+
+    sample: np.ndarray
+    reference_n: np.ndarray
+    accel_m_s2: np.ndarray
+    stroke_m: np.ndarray
+    force_n: np.ndarray
+    follows: np.ndarray
+    full: np.ndarray
+
+
 @dataclass
 class FrfMeasurement:
     """The structure's driving-point accelerance along X measured through the damper.
@@ -120,9 +196,11 @@ class FrfMeasurement:
     coherence : ndarray
         Smaller of the two measurements' coherence with the reference, 0..1.
     peak_force_n, rms_force_n, max_stroke_m : float
-        What the excitation used of the coil (command) and of the stroke.
+        What the excitation used of the coil and of the stroke (over the periods used).
     periods : int
         Periods averaged.
+    periods_cut, periods_settling : int
+        Multisine periods not used: cut short by a break; whole, but settling at the start of a segment.
     """
 
     frequencies_hz: np.ndarray
@@ -132,13 +210,8 @@ class FrfMeasurement:
     rms_force_n: float
     max_stroke_m: float
     periods: int
-
-
-def _line_spectra(signal, n, lines, skip):
-    """Per period (after ``skip``) the complex amplitude of ``signal`` at the FFT bins ``lines``."""
-    periods = len(signal) // n
-    blocks = np.asarray(signal[:periods * n]).reshape(periods, n)[skip:]
-    return np.fft.rfft(blocks, axis=1)[:, lines]
+    periods_cut: int = 0
+    periods_settling: int = 0
 
 
 def _coherence(x, r):
@@ -147,14 +220,98 @@ def _coherence(x, r):
     return cross / np.maximum(np.sum(np.abs(x) ** 2, axis=0) * np.sum(np.abs(r) ** 2, axis=0), 1e-300)
 
 
-def measure_frf(source, excitation, periods=8, settle_periods=2, centring_n_m=400.0, centring_damping_n_s_m=15.625,
-                stroke_rate_hz=300.0, moving_mass_kg=H2W_NCM01_19_050_2I.moving_mass_kg):
-    """Excite through the coil and estimate the structure's accelerance (see the module docstring).
+def usable_periods(record, n, settle_periods=2, settle_after_break=2):
+    """Where whole multisine periods of ``n`` samples usable for the estimate start in ``record``.
+
+    The record is cut into segments of contiguous periods at full gain. A segment starts at a
+    switch-on (the first record at full gain after none) or after a break (a lost period, or the
+    sample sequence jumping, while at full gain); whole periods are skipped as settling:
+    ``settle_periods`` after a switch-on, ``settle_after_break`` after a break (or what the
+    switch-on's settling still needed, if more).
+
+    Returns
+    -------
+    (starts, cut, settling)
+        Record indices of the usable periods' first samples; how many periods a break cut short;
+        how many whole periods were skipped settling.
+    """
+    sample = np.asarray(record.sample)
+    valid = np.asarray(record.full, dtype=bool) & (sample >= 0)
+    follows = np.asarray(record.follows, dtype=bool).copy()
+    follows[1:] &= sample[1:] == (sample[:-1] + 1) % n
+    previous_valid = np.concatenate(([False], valid[:-1]))
+    switch_on = valid & ~previous_valid
+    after_break = valid & previous_valid & ~follows
+    begins = np.flatnonzero(switch_on | after_break)
+    starts, cut, settling = [], 0, 0
+    owed = 0  # whole periods still to skip: a break before the switch-on's settling is done adds to it
+    for begin in begins:
+        stop = begin + 1
+        while stop < len(sample) and valid[stop] and follows[stop]:
+            stop += 1
+        zeros = begin + np.flatnonzero(sample[begin:stop] == 0)
+        whole = [int(z) for z in zeros if z + n <= stop]
+        if stop < len(sample) and after_break[stop] and zeros.size and zeros[-1] + n > stop:
+            cut += 1
+        owed = settle_periods if switch_on[begin] else max(owed, settle_after_break)
+        skip = min(owed, len(whole))
+        owed -= skip
+        settling += skip
+        starts += whole[skip:]
+    return np.asarray(starts, dtype=int), cut, settling
+
+
+def frf_from_record(excitation, record, periods=None, settle_periods=2, settle_after_break=2,
+                    moving_mass_kg=H2W_NCM01_19_050_2I.moving_mass_kg):
+    """The structure's accelerance from an excitation run (see the module docstring).
 
     Parameters
     ----------
-    source : DamperPlant or any object with ``read() -> (accel_m_s2, stroke_m)`` and ``apply(force_n)``
-        (the hardware driver live; the simulated damper here).
+    excitation : Multisine
+    record : ExcitationRecord
+    periods : int, optional
+        Usable periods averaged (the first ones; default all), at least 3.
+    settle_periods, settle_after_break : int
+        See :func:`usable_periods`.
+
+    Raises
+    ------
+    ValueError
+        With fewer than 3 usable periods (the coherence needs several).
+
+    Returns
+    -------
+    FrfMeasurement
+    """
+    n = len(excitation.force_n)
+    starts, cut, settling = usable_periods(record, n, settle_periods, settle_after_break)
+    starts = starts[:periods]
+    if len(starts) < 3:
+        raise ValueError(f'{len(starts)} whole multisine periods played without a break ({cut} cut short by one, '
+                         f'{settling} settling): 3 at least expected')
+    index = starts[:, None] + np.arange(n)[None, :]
+    lines = np.rint(excitation.frequencies_hz * excitation.period_s).astype(int)
+    R, A, S = (np.fft.rfft(np.asarray(x)[index], axis=1)[:, lines]
+               for x in (record.reference_n, record.accel_m_s2, record.stroke_m))
+    # Against the reference (noise-free, outside the loop): averaged transfer functions.
+    Ha = np.mean(A / R, axis=0)
+    Hs = np.mean(S / R, axis=0)
+    w = 2.0 * math.pi * excitation.frequencies_hz
+    nose_force = -moving_mass_kg * (Ha - w ** 2 * Hs)
+    force, stroke = np.asarray(record.force_n)[index], np.asarray(record.stroke_m)[index]
+    return FrfMeasurement(excitation.frequencies_hz, Ha / nose_force, np.minimum(_coherence(A, R), _coherence(S, R)),
+                          float(np.max(np.abs(force))), float(np.sqrt(np.mean(force ** 2))),
+                          float(np.max(np.abs(stroke))), len(starts), cut, settling)
+
+
+def measure_frf(source, excitation, periods=8, settle_periods=2, centring_n_m=400.0, centring_damping_n_s_m=15.625,
+                stroke_rate_hz=300.0, moving_mass_kg=H2W_NCM01_19_050_2I.moving_mass_kg):
+    """Excite through the coil in this process and estimate the structure's accelerance (module docstring).
+
+    Parameters
+    ----------
+    source : DamperPlant or any object with ``read() -> (accel_m_s2, stroke_m)``, ``apply(force_n)``
+        and ``force_n`` (the force after the limiter).
     excitation : Multisine
     periods : int
         Periods averaged (at least 3: the coherence needs several).
@@ -167,30 +324,18 @@ def measure_frf(source, excitation, periods=8, settle_periods=2, centring_n_m=40
     """
     if periods < 3:
         raise ValueError(f'periods >= 3 expected, got {periods!r}')
-    dt = excitation.dt_s
-    centring = VelocityFeedbackController(0.0, centring_n_m, centring_damping_n_s_m, 0.0, stroke_rate_hz, dt)
-    n = len(excitation.force_n)
-    total = (periods + settle_periods) * n
-    accel, stroke, command = np.empty(total), np.empty(total), np.empty(total)
-    reference = np.tile(excitation.force_n, periods + settle_periods)
+    controller = Excitation(excitation, centring_n_m, centring_damping_n_s_m, stroke_rate_hz)
+    total = (periods + settle_periods) * len(excitation.force_n)
+    sample, accel, stroke, reference, force = (np.empty(total, dtype=int), np.empty(total), np.empty(total),
+                                               np.empty(total), np.empty(total))
     for k in range(total):
         a, s = source.read()
         accel[k], stroke[k] = a, s
-        command[k] = reference[k] + centring.step(a, s)
-        source.apply(command[k])
-    lines = np.rint(excitation.frequencies_hz * excitation.period_s).astype(int)
-    R = _line_spectra(reference, n, lines, settle_periods)
-    A = _line_spectra(accel, n, lines, settle_periods)
-    S = _line_spectra(stroke, n, lines, settle_periods)
-    # Against the reference (noise-free, outside the loop): averaged transfer functions.
-    Ha = np.mean(A / R, axis=0)
-    Hs = np.mean(S / R, axis=0)
-    w = 2.0 * math.pi * excitation.frequencies_hz
-    nose_force = -moving_mass_kg * (Ha - w ** 2 * Hs)
-    used = slice(settle_periods * n, None)
-    return FrfMeasurement(excitation.frequencies_hz, Ha / nose_force, np.minimum(_coherence(A, R), _coherence(S, R)),
-                          float(np.max(np.abs(command[used]))), float(np.sqrt(np.mean(command[used] ** 2))),
-                          float(np.max(np.abs(stroke[used]))), periods)
+        source.apply(controller.step(a, s))
+        sample[k], reference[k], force[k] = controller.sample, controller.reference_n, source.force_n
+    every = np.ones(total, dtype=bool)
+    record = ExcitationRecord(sample, reference, accel, stroke, force, every, every)
+    return frf_from_record(excitation, record, periods, settle_periods, moving_mass_kg=moving_mass_kg)
 
 
 @dataclass

@@ -20,7 +20,7 @@ from .actuator import H2W_NCM01_19_050_2I, VcaLimits
 from .closed_loop import CoupledPlant, UnstableLoopError, linear_loop
 from .controllers import CONTROLLER_KINDS, build_controller
 from .feedforward_design import SecondaryPath, design_schedule
-from .plant_set import DESIGN_SET, plant_set
+from .plant_set import DESIGN_SET, plant_set, plant_variants
 from .sensors import SensorSpec
 from .spindle import SpindleTracker
 from .structure import StructuralModel
@@ -47,6 +47,7 @@ DEFAULTS = {
     'live.spin_fraction': 0.6,
     'live.stall_periods': 50,
     'live.start_timeout_s': 60.0,
+    'live.sim_plant': 'nominal',
     'limits.peak_force_n': 66.8,
     'limits.continuous_force_n': 22.3,
     'limits.thermal_window_s': 1.0,
@@ -162,6 +163,10 @@ class AvcSettings:
                                 ('live.start_timeout_s', 1.0, 600.0)):
             if not low <= v[name] <= high:
                 raise ValueError(f'{name}: value in [{low}, {high}] expected, got {v[name]!r}')
+        if v['live.sim_plant'] != 'nominal':
+            names = [variant.name for variant in plant_variants()]
+            if v['live.sim_plant'] not in names:
+                raise ValueError(f'live.sim_plant: one of {names} expected, got {v["live.sim_plant"]!r}')
         try:
             self.limits.check_against(H2W_NCM01_19_050_2I)
         except ValueError as error:
