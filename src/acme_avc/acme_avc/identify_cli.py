@@ -25,7 +25,7 @@ owner of the amplifier).
 
     acme-avc-identify                                  # the Appendix C stiffnesses, not in the design set
     acme-avc-identify --plant "corner x1y1" --out runs/avc
-    acme-avc-identify --live --rate-hz 2000 --period-s 0.5 --periods 8
+    acme-avc-identify --live --rate-hz 2000 --period-s 0.5 --periods 8 --settle-after-break 0   # the stand-in
 """
 import json
 import math
@@ -306,8 +306,12 @@ def main(argv=None):
         'model_resonances_hz': [round(f, 3) for f in true_modes],
         'fit_error_median_pct': round(100 * float(np.median(fit_error)), 2)}
     if args.design_grid != 'none':
+        # For the loop the node runs: at the rate of --config (the fitted modes hold at any rate).
+        design_settings = load_settings(args.config)
+        if design_settings.dt_s != settings.dt_s:
+            plant = variant.plant(design_settings.dt_s)
         try:
-            figures.update(_design(args, settings, plant, fit))
+            figures.update(_design(args, design_settings, plant, fit))
         except (UnstableLoopError, ValueError) as error:
             print(f'acme-avc-identify: no design: {error}', file=sys.stderr)
             return 1
@@ -328,7 +332,8 @@ def _design(args, settings, plant, fit):
     designed, controller, best, searched = plant_id.design_from_fit(fit, settings, grid)
     check_stability(plant, controller.feedback, settings.sensors.latency_samples)
     gains = {name: round(best.params[name], 4) for name in ROBUST_GRID}
-    print(f'\n== design from the identified plant ({searched} gain sets searched, stroke held to 90 %)')
+    print(f'\n== design from the identified plant at {settings.values["rate_hz"]:g} Hz ({searched} gain sets searched, '
+          'stroke held to 90 %)')
     print('  velocity_fb: ' + ', '.join(f'{k}: {v:g}' for k, v in gains.items()) + '  (config/avc.yaml)')
     dropped = controller.feedforward.schedule.dropped_bands()
     print('  feedforward: ' + '; '.join(
@@ -343,7 +348,7 @@ def _design(args, settings, plant, fit):
         checks[run.case.name] = {name: (round(100 * o.reduction, 1), o.within_limits(limits)) for name, o in cells.items()}
         print(f'  {run.case.name:<6}' + ''.join(f'  {name} {100 * o.reduction:5.1f} % ({"ok" if o.within_limits(limits) else "LIMIT"})'
                                                for name, o in cells.items()))
-    return {'designed_gains': gains, 'check_pct': checks}
+    return {'design_rate_hz': settings.values['rate_hz'], 'designed_gains': gains, 'check_pct': checks}
 
 
 if __name__ == '__main__':
