@@ -235,7 +235,9 @@ class ToneCanceller:
     budget. Each harmonic's convergence time is at least ``delay_factor`` times the secondary path's
     group delay there (near a resonance adaptation slows down), and its gain is multiplied by the
     ``schedule`` (:mod:`acme_avc.feedforward_design`): scaled down or dropped where, at that spindle
-    frequency, the feedforward would destabilise a plant of the design set.
+    frequency, the feedforward would destabilise a plant of the design set. The path each harmonic
+    adapts on is the model's times the schedule's correction there (the centre of the design set's
+    paths, so that no plant of the set is more than half the set's phase spread off it).
 
     Frequency: told (``frequency_hz``, :meth:`set_frequency`, as from a drill-speed signal) or, with
     a ``tracker`` (:class:`~acme_avc.spindle.SpindleTracker`), estimated from the accelerometer: the
@@ -297,18 +299,24 @@ class ToneCanceller:
         upper = self.secondary_path(frequency_hz + step_hz)
         return abs(np.angle(upper / lower)) / (2.0 * math.pi * 2.0 * step_hz)
 
-    def linear_gains(self, frequency_hz, scales):
-        """(rotors, adaptation gains) per harmonic at a spindle frequency with gain ``scales``."""
+    def linear_gains(self, frequency_hz, scales, corrections=None):
+        """(rotors, adaptation gains) per harmonic at a spindle frequency with gain ``scales``, adapting
+        on the model's secondary path times ``corrections`` (one complex factor per harmonic; None: 1)."""
         rotors, gains = [], []
-        for h, tau, scale in zip(self.harmonics, self.convergence_s, scales):
+        for i, (h, tau, scale) in enumerate(zip(self.harmonics, self.convergence_s, scales)):
             f = frequency_hz * h
             rotor = cmath.exp(1j * 2.0 * math.pi * f * self.dt_s)
-            tau = max(tau, self.delay_factor * self._group_delay_s(f))
+            tau = self.convergence_time_s(frequency_hz, i)
+            path = self.secondary_path(f) * (1.0 if corrections is None else corrections[i])
             # The error read at step k is demodulated with the phasor of step k-1: one rotor of phase.
             rotors.append(rotor)
-            gains.append(scale * 2.0 * (self.dt_s / tau) / (self.secondary_path(f) * rotor) if f < 0.45 / self.dt_s
-                         else 0.0)
+            gains.append(scale * 2.0 * (self.dt_s / tau) / (path * rotor) if f < 0.45 / self.dt_s else 0.0)
         return rotors, gains
+
+    def convergence_time_s(self, frequency_hz, index):
+        """Convergence time of harmonic ``index`` at a spindle frequency before the schedule's scale:
+        ``convergence_s``, at least ``delay_factor`` group delays of the secondary path, s."""
+        return max(self.convergence_s[index], self.delay_factor * self._group_delay_s(frequency_hz * self.harmonics[index]))
 
     def set_frequency(self, frequency_hz):
         """Run at a spindle frequency (Hz): new reference, secondary path and scales, weights kept."""
@@ -319,11 +327,13 @@ class ToneCanceller:
         f = self.frequency_hz
         scales = np.ones(len(self.harmonics)) if self.schedule is None else self.schedule.scale(f)
         self.scales = tuple(float(s) for s in scales)
-        self._rotors, self._gains = self.linear_gains(f, self.scales)
-        self._contribution = [self.secondary_path(f * h) * r if f * h < 0.45 / self.dt_s else 0j
-                              for h, r in zip(self.harmonics, self._rotors)]
-        self.effective_convergence_s = tuple(
-            max(tau, self.delay_factor * self._group_delay_s(f * h)) for h, tau in zip(self.harmonics, self.convergence_s))
+        corrections = (None if self.schedule is None or self.schedule.path_corrections is None
+                       else self.schedule.path_correction(f))
+        self._rotors, self._gains = self.linear_gains(f, self.scales, corrections)
+        self._contribution = [self.secondary_path(f * h) * (1.0 if corrections is None else corrections[i]) * r
+                              if f * h < 0.45 / self.dt_s else 0j
+                              for i, (h, r) in enumerate(zip(self.harmonics, self._rotors))]
+        self.effective_convergence_s = tuple(self.convergence_time_s(f, i) for i in range(len(self.harmonics)))
 
     def reset(self):
         """Zero the weights and the phase; back to the told frequency (or unlocked)."""

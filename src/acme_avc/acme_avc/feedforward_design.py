@@ -8,7 +8,12 @@ feedback, its stability is therefore an eigenvalue question, and it depends on t
 frequency the canceller runs at, not on where the tone really is. :func:`design_schedule` answers
 it on a grid of spindle frequencies and over a set of plants:
 
-- the secondary path's phase error (each plant against the design model) at each harmonic must be
+- the feedforward adapts on a design path: the model's, or (``central_path``) the centre of the
+  set's paths at that frequency (the phase halfway across the set's phase range, the magnitude
+  the geometric mean of its extremes), so that the worst plant is half the set's phase spread off
+  it rather than the whole spread (a mode the set moves across the tone: 60-150 deg of spread, of
+  which the model, an extreme, sees all);
+- the secondary path's phase error (each plant against the design path) at each harmonic must be
   below ``max_phase_error_deg`` (slow adaptation converges only while it is below 90 deg; the rest
   is margin for plants outside the set);
 - the closed loop with the feedforward must have no pole slower than ``slowest_pole_s`` or slower
@@ -30,7 +35,7 @@ import scipy.linalg
 from .closed_loop import linear_loop
 
 __all__ = ['SecondaryPath', 'FeedforwardSchedule', 'tone_state_space', 'parallel', 'design_schedule',
-           'phase_errors_deg']
+           'phase_errors_deg', 'central_correction']
 
 
 class SecondaryPath:
@@ -79,12 +84,26 @@ class FeedforwardSchedule:
         Fraction of the nominal adaptation gain allowed (0: harmonic dropped).
     phase_margin_deg : ndarray (n, len(harmonics))
         90 deg minus the largest secondary-path phase error over the plant set.
+    path_corrections : ndarray of complex (n, len(harmonics)), optional
+        Design path over the model's path (1: the model's), see :func:`central_correction`.
     """
 
     frequencies_hz: np.ndarray
     harmonics: tuple
     scales: np.ndarray
     phase_margin_deg: np.ndarray
+    path_corrections: np.ndarray = None
+
+    def path_correction(self, frequency_hz):
+        """Design path over the model's per harmonic at a frequency: interpolated in log-magnitude
+        and phase between the grid points (1 outside the grid or without corrections)."""
+        f = self.frequencies_hz
+        if self.path_corrections is None or not f[0] <= frequency_hz <= f[-1]:
+            return np.ones(len(self.harmonics), dtype=complex)
+        i = min(max(int(np.searchsorted(f, frequency_hz)), 1), len(f) - 1)
+        x = (frequency_hz - f[i - 1]) / (f[i] - f[i - 1])
+        lo, hi = self.path_corrections[i - 1], self.path_corrections[i]
+        return lo * (hi / lo) ** x
 
     def scale(self, frequency_hz):
         """Scales at a frequency: the smaller of the two grid points around it (0 outside the grid)."""
@@ -132,14 +151,29 @@ def parallel(first, second):
     return A, B, C, D1.reshape(1, 2) + D2
 
 
-def phase_errors_deg(model, paths, frequency_hz):
-    """Largest |phase(S_plant / S_model)| over the plants at a frequency, deg."""
-    reference = model(frequency_hz)
+def phase_errors_deg(model, paths, frequency_hz, correction=1.0):
+    """Largest |phase(S_plant / (S_model correction))| over the plants at a frequency, deg."""
+    reference = model(frequency_hz) * correction
     return max(abs(math.degrees(np.angle(path(frequency_hz) / reference))) for path in paths)
 
 
-def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(45.0, 110.0), step_hz=1.0,
-                    max_phase_error_deg=60.0, slowest_pole_s=2.0, halvings=4):
+def central_correction(model, paths, frequency_hz):
+    """The centre of the plants' secondary paths at a frequency, over the model's path (complex).
+
+    Phase: halfway between the smallest and the largest phase of ``S_plant / S_model`` (taken in
+    (-180, 180] deg; the model is one of the set, at 0); magnitude: the geometric mean of the
+    smallest and largest ``|S_plant / S_model|``. The worst plant is then half the set's phase
+    spread off the design path."""
+    reference = model(frequency_hz)
+    ratios = np.array([path(frequency_hz) / reference for path in paths])
+    phases, magnitudes = np.angle(ratios), np.abs(ratios)
+    phase = 0.5 * (phases.min() + phases.max())
+    return complex(math.sqrt(magnitudes.min() * magnitudes.max()) * np.exp(1j * phase))
+
+
+def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(45.0, 110.0), step_hz=0.5,
+                    max_phase_error_deg=60.0, slowest_pole_s=2.0, halvings=4, central_path=True,
+                    speedup_doublings=2):
     """The gain schedule of ``canceller`` over a set of plants (see the module docstring).
 
     Parameters
@@ -152,6 +186,11 @@ def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(45.0,
         The design set (the design plant among them).
     latency_samples : int
     band_hz, step_hz : grid of spindle frequencies, Hz.
+    central_path : bool
+        Adapt on the centre of the set's paths (:func:`central_correction`) instead of the model's.
+    speedup_doublings : int
+        Faster gains (2, 4, ... times) tried where the configured one fails and the group-delay
+        rule has slowed the adaptation, never faster than ``convergence_s``.
 
     Returns
     -------
@@ -166,10 +205,11 @@ def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(45.0,
     harmonics = canceller.harmonics
     scales = np.zeros((len(frequencies), len(harmonics)))
     margins = np.zeros_like(scales)
+    corrections = np.ones(scales.shape, dtype=complex)
     told = canceller.frequency_hz
 
-    def stable(frequency, scale_vector):
-        rotors, gains = canceller.linear_gains(frequency, scale_vector)
+    def stable(frequency, scale_vector, correction_vector):
+        rotors, gains = canceller.linear_gains(frequency, scale_vector, correction_vector)
         ss = parallel(fb_ss, tone_state_space(rotors, gains, canceller.leak))
         for plant, limit in zip(plants, floor):
             radius = np.max(np.abs(scipy.linalg.eigvals(linear_loop(plant, ss, latency_samples).A, check_finite=False)))
@@ -178,20 +218,39 @@ def design_schedule(canceller, feedback, plants, latency_samples, band_hz=(45.0,
         return True
 
     candidates = [0.5 ** i for i in range(halvings + 1)]
+
+    def largest_scale(frequency, j, correction):
+        """(scale, phase margin) of harmonic j alone adapting on the model's path times ``correction``."""
+        h = harmonics[j]
+        margin = 90.0 - phase_errors_deg(canceller.secondary_path, paths, h * frequency, correction)
+        if 90.0 - margin > max_phase_error_deg:
+            return 0.0, margin
+        # Where the group-delay rule slowed the adaptation, a faster one (up to convergence_s) is
+        # tried after the configured gain: a plant far off the design path converges by the cosine
+        # of its phase error, and may be too slow for the pole floor at the rule's pace.
+        room = canceller.convergence_time_s(frequency, j) / canceller.convergence_s[j]
+        speedups = [2.0 ** i for i in range(1, speedup_doublings + 1) if 2.0 ** i <= room + 1e-9]
+        vector, correction_vector = np.zeros(len(harmonics)), np.ones(len(harmonics), dtype=complex)
+        correction_vector[j] = correction
+        for scale in candidates[:1] + speedups + candidates[1:]:
+            vector[j] = scale
+            if stable(frequency, vector, correction_vector):
+                return scale, margin
+        return 0.0, margin
+
     for row, frequency in enumerate(frequencies):
         for j, h in enumerate(harmonics):
-            margins[row, j] = 90.0 - phase_errors_deg(canceller.secondary_path, paths, h * frequency)
-            if 90.0 - margins[row, j] > max_phase_error_deg or h * frequency > 0.45 / dt:
+            if h * frequency > 0.45 / dt:
                 continue
-            for scale in candidates:
-                vector = np.zeros(len(harmonics))
-                vector[j] = scale
-                if stable(frequency, vector):
-                    scales[row, j] = scale
-                    break
-        while scales[row].any() and not stable(frequency, scales[row]):
+            scales[row, j], margins[row, j] = largest_scale(frequency, j, 1.0)
+            if central_path and scales[row, j] < 1.0:  # the model's path fails: try the set's centre
+                correction = central_correction(canceller.secondary_path, paths, h * frequency)
+                scale, margin = largest_scale(frequency, j, correction)
+                if scale > scales[row, j]:
+                    scales[row, j], margins[row, j], corrections[row, j] = scale, margin, correction
+        while scales[row].any() and not stable(frequency, scales[row], corrections[row]):
             scales[row] *= 0.5
             scales[row][scales[row] < candidates[-1]] = 0.0
     if told is not None and math.isfinite(told):
         canceller.set_frequency(told)
-    return FeedforwardSchedule(frequencies, tuple(harmonics), scales, margins)
+    return FeedforwardSchedule(frequencies, tuple(harmonics), scales, margins, corrections)

@@ -81,7 +81,8 @@ def plant_variants():
     return variants
 
 
-#: Names of the variants the controllers are designed against (the rest only judge them).
+#: Names of the variants the velocity feedback's gain search is designed against (the rest only judge
+#: it; the feedforward's schedule, a stability check, is designed over the whole set).
 DESIGN_SET = ('nominal', 'stiffness -10 %', 'stiffness +10 %', 'damping x0.5', 'damping x3',
               'soft, light damping, heavy casing')
 

@@ -20,7 +20,7 @@ from .actuator import H2W_NCM01_19_050_2I, VcaLimits
 from .closed_loop import CoupledPlant, UnstableLoopError, linear_loop
 from .controllers import CONTROLLER_KINDS, build_controller
 from .feedforward_design import SecondaryPath, design_schedule
-from .plant_set import DESIGN_SET, plant_set
+from .plant_set import plant_set
 from .sensors import SensorSpec
 from .spindle import SpindleTracker
 from .structure import StructuralModel
@@ -260,12 +260,17 @@ _DESIGN_PLANTS = {}
 
 def design_plants(settings, plant):
     """The plants the feedforward's schedule is designed against: ``plant`` and, for the 'robust'
-    design set, the variants of :data:`~acme_avc.plant_set.DESIGN_SET` (cached per loop rate)."""
+    design set, every variant of :func:`~acme_avc.plant_set.plant_set` (cached per loop rate).
+
+    The whole set, not only the feedback's :data:`~acme_avc.plant_set.DESIGN_SET`: the schedule
+    is a stability proof (eigenvalues, cheap), and over the design set alone it left the 2nd
+    harmonic at 55.5-63 Hz (111-126 Hz, on the Appendix C plant's 119 Hz mode) growing with a
+    0.15 s time constant on the Appendix C stiffnesses and slowly at two workspace corners."""
     if settings.values['tone_ff.design_set'] == 'nominal':
         return [plant]
     key = settings.dt_s
     if key not in _DESIGN_PLANTS:
-        _DESIGN_PLANTS[key] = [p for _, p in plant_set(settings.dt_s, DESIGN_SET)]
+        _DESIGN_PLANTS[key] = [p for _, p in plant_set(settings.dt_s)]
     return [plant] + _DESIGN_PLANTS[key][1:]
 
 
