@@ -23,6 +23,8 @@ avc:
       stall_periods: 50           # no period for this long: amplifier off, loop killed, fault latched
                                   # (this VM stops the loop for up to ~20 ms; PREEMPT_RT + isolated core: 5)
       start_timeout_s: 60.0       # the loop process must run this long after the node starts
+      sim_plant: nominal          # plant-set variant the simulated damper (this repo's stand-in for the
+                                  # amplifier and accelerometer driver) runs on; the controllers keep the model
       wake_latency_us: -1         # >= 0: while the loop runs no core idles deeper than this (PM QoS,
                                   # /dev/cpu_dma_latency, root): 0 on a dedicated real-time host; on
                                   # this VM polling vCPUs get the VM stopped for 25 ms, hence -1 (off)
