@@ -135,7 +135,10 @@ def _excite_live(args, settings, excitation, previous, time_left_s):
     live = LiveLoop(settings)
     chunks = []
     try:
-        print(f'live loop at {settings.values["rate_hz"]:g} Hz: {live.wait_running()}')
+        stall = settings.values['live.stall_periods']
+        print(f'live loop at {settings.values["rate_hz"]:g} Hz: {live.wait_running()}; watchdog at {stall} periods '
+              f'({1e3 * stall * settings.dt_s:g} ms), supervisor trips above '
+              f'{settings.values["supervisor.overruns_per_s"]} overruns a second')
         live.start_excitation(tuple(args.band), args.period_s, args.force_rms, args.stroke_mm * 1e-3)
         live.take()  # the periods before the excitation
         live.set_engaged(True)
