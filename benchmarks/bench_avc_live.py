@@ -83,6 +83,33 @@ class DemoCell:
         self._log.close()
 
 
+def other_realtime_tasks():
+    """User-space SCHED_FIFO / SCHED_RR threads outside this benchmark's processes, as 'name (pid)' strings.
+
+    Another engineer's live loop on the same core halves what this one gets: a run that had one
+    beside it says so in its figures instead of passing for this machine's.
+    """
+    ours = {os.getpid()}
+    found = []
+    for entry in os.scandir('/proc'):
+        if not entry.name.isdigit():
+            continue
+        try:
+            with open(f'/proc/{entry.name}/stat') as stream:
+                fields = stream.read().rsplit(')', 1)[1].split()
+            with open(f'/proc/{entry.name}/cmdline', 'rb') as stream:
+                user_space = bool(stream.read(1))
+            name = open(f'/proc/{entry.name}/comm').read().strip()
+        except OSError:
+            continue
+        parent = int(fields[1])
+        if parent in ours:  # our loop processes and their children
+            continue
+        if user_space and int(fields[38]) in (os.SCHED_FIFO, os.SCHED_RR):
+            found.append(f'{name} ({entry.name})')
+    return found
+
+
 class _NoWork(ControlLoop):
     """run_live's pacing with an empty period."""
 
@@ -119,9 +146,16 @@ class _Never:
 
 def floor(rate_hz, run_s):
     """The machine's floor at a rate (see the module docstring): its figures (dict)."""
-    out = subprocess.run([sys.executable, __file__, '--floor-child', str(rate_hz), str(run_s)], capture_output=True,
-                         text=True, check=True, timeout=run_s + 120.0)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    child = subprocess.Popen([sys.executable, __file__, '--floor-child', str(rate_hz), str(run_s)],
+                             stdout=subprocess.PIPE, text=True)
+    others = set()
+    while child.poll() is None:
+        others.update(other_realtime_tasks())
+        time.sleep(1.0)
+    out = child.stdout.read()
+    if child.returncode:
+        raise RuntimeError(f'the floor process failed (exit {child.returncode})')
+    return {**json.loads(out.strip().splitlines()[-1]), 'other_realtime_tasks': sorted(others)}
 
 
 def run(settings, run_s, background=None):
@@ -140,8 +174,11 @@ def run(settings, run_s, background=None):
         loop.take()
         end = time.monotonic() + run_s
         load = os.getloadavg()[0]
+        others = set()
         while time.monotonic() < end:
             time.sleep(0.02)
+            if len(segments[-1]) % 50 == 0:  # once a second
+                others.update(other_realtime_tasks())
             segments[-1].append(loop.take())
             if loop.fault:
                 faults.append(loop.fault)
@@ -177,7 +214,7 @@ def run(settings, run_s, background=None):
             f'gaps_over_{stall_periods}_periods': int(np.count_nonzero(periods > stall_periods * period_s)),
             'watchdog_faults': faults, 'lost_records': loop.lost, 'supervisor': supervisor,
             'accel_rms_ratio': round(float(np.sqrt(np.mean(accel ** 2) / np.mean(uncontrolled ** 2))), 3),
-            'load_average_1min': round(load, 2), 'realtime': report}
+            'load_average_1min': round(load, 2), 'realtime': report, 'other_realtime_tasks': sorted(others)}
 
 
 def main():
@@ -204,7 +241,9 @@ def main():
         print(f'{rate / 1000:.0f} kHz floor     ({args.run_s:.0f} s, a period doing nothing): achieved {result["rate_hz"]:.1f} Hz, '
               f'overruns {result["overruns"]} of {result["periods"]} ({100 * result["overrun_fraction"]:.3f} %), '
               f'jitter p50 {result["jitter_p50_us"]:.1f} / p99 {result["jitter_p99_us"]:.1f} / max '
-              f'{result["jitter_max_us"]:.0f} us')
+              f'{result["jitter_max_us"]:.0f} us' + (f'; NOT ALONE: other real-time tasks ran: '
+                                                       f'{", ".join(result["other_realtime_tasks"])}'
+                                                       if result['other_realtime_tasks'] else ''))
     conditions = [('alone', False)] + ([] if args.no_load else [('demo_cell', True)])
     with tempfile.TemporaryDirectory(prefix='bench-avc-live-') as directory:
         for condition, loaded in conditions:
@@ -233,7 +272,9 @@ def main():
                       f'{result["lost_records"]} records lost; periods longer than 5 / {stall} periods: '
                       f'{result["gaps_over_5_periods"]} / {result[f"gaps_over_{stall}_periods"]}, watchdog faults '
                       f'{len(result["watchdog_faults"])}' + (f' (first: {result["watchdog_faults"][0]})' if result['watchdog_faults'] else '')
-                      + (f', supervisor: {result["supervisor"]}' if result['supervisor'] else ''))
+                      + (f', supervisor: {result["supervisor"]}' if result['supervisor'] else '')
+                      + (f'; NOT ALONE: other real-time tasks ran: {", ".join(result["other_realtime_tasks"])}'
+                         if result['other_realtime_tasks'] else ''))
         print(f'loop process: {figures[key]["realtime"]}; spins the last {base.values["live.spin_fraction"]:.0%} '
               'of each period')
     print(json.dumps(figures))

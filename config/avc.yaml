@@ -72,4 +72,5 @@ avc:
       accel_rms_limit_m_s2: 60.0
       stop_hits_per_s: 20
       stale_samples: 10
-      overruns_per_s: 50
+      overruns_per_s: 500         # missed deadlines a second (10 % at 5 kHz): one costs one period of
+                                  # delay, the feedback holds up to 9 (stalls are the watchdog's)

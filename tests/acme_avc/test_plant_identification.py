@@ -161,11 +161,10 @@ def test_the_excitation_plays_in_the_live_loop_through_its_rings_and_the_watchdo
 def test_identify_live_finds_the_modes_of_a_plant_it_was_not_told(tmp_path):
     # This VM stops the loop's core for tens to hundreds of ms at times (docs/avc-live.md), more often while
     # another live loop (a benchmark's) shares its core: the watchdog's limit here is 400 periods (0.2 s), a
-    # stall beyond it restarts the loop process (--restarts 2), and the supervisor's overrun trip is at 400 a
-    # second (the record's breaks are what this test is about, not the trip).
+    # stall beyond it restarts the loop process (--restarts 2) (the record's breaks are what this test is
+    # about, not the watchdog).
     config = tmp_path / 'avc.yaml'
-    text = open(CONFIG).read().replace('stall_periods: 50 ', 'stall_periods: 400')
-    config.write_text(text.replace('overruns_per_s: 50', 'overruns_per_s: 400'))
+    config.write_text(open(CONFIG).read().replace('stall_periods: 50 ', 'stall_periods: 400'))
     run = subprocess.run([sys.executable, '-m', 'acme_avc.identify_cli', '--live', '--config', str(config),
                           '--rate-hz', '2000', '--period-s', '0.5', '--periods', '4', '--settle-periods', '1',
                           '--settle-after-break', '0', '--design-grid', 'none', '--max-s', '15'],

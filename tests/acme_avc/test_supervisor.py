@@ -5,7 +5,7 @@ import pytest
 from acme_avc.cases import thesis_cases
 from acme_avc.closed_loop import simulate
 from acme_avc.controllers import ThesisController
-from acme_avc.settings import AvcSettings, build_plant
+from acme_avc.settings import AvcSettings, build_controllers, build_plant, check_stability
 from acme_avc.supervisor import Supervisor, SupervisorSettings, SupervisorState
 
 DT = 1.0 / 5000.0
@@ -53,6 +53,22 @@ def test_healthy_loop_does_not_trip():
     for k in range(int(1.0 / DT)):
         supervisor.update(_noise(k), 0.0, False, True, k % 1000 == 0)
     assert supervisor.reason == '' and supervisor.gain == 1.0
+
+
+def test_a_loop_missing_some_deadlines_keeps_its_damper():
+    """5 % of the periods late (a VM's bursts) is no reason to switch the damper off: one late period
+    costs one period of delay, and the feedback stays stable with several (next test)."""
+    supervisor = _engaged()
+    for k in range(int(2.0 / DT)):
+        supervisor.update(_noise(k), 0.0, False, True, k % 20 == 0)
+    assert supervisor.reason == '' and supervisor.gain == 1.0
+
+
+def test_the_feedback_keeps_its_stability_with_several_periods_of_delay():
+    settings = AvcSettings.from_flat({'rate_hz': 5000.0})
+    plant = build_plant(settings)
+    feedback = build_controllers(settings, plant, kinds=('velocity_fb',))['velocity_fb']
+    check_stability(plant, feedback, latency_samples=settings.sensors.latency_samples + 5)
 
 
 def test_unstable_loop_is_caught_and_ramped_off():

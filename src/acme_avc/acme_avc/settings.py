@@ -82,7 +82,7 @@ DEFAULTS = {
     'supervisor.accel_rms_limit_m_s2': 60.0,
     'supervisor.stop_hits_per_s': 20,
     'supervisor.stale_samples': 10,
-    'supervisor.overruns_per_s': 50,
+    'supervisor.overruns_per_s': 500,
 }
 
 _MODES = ('sim', 'live')

@@ -11,7 +11,13 @@ Trips, each with a reason string for telemetry and ``/diagnostics``:
   last second;
 - ``sensor_stale``: no fresh accelerometer sample, or the same value repeated, for
   ``stale_samples`` samples (a stuck or disconnected sensor);
-- ``loop_overruns``: more than ``overruns_per_s`` periods missed their deadline in the last second.
+- ``loop_overruns``: more than ``overruns_per_s`` periods missed their deadline in the last second:
+  the loop no longer keeps its rate. A missed deadline delays one output by one period, and the
+  feedback keeps its stability with up to 9 periods of delay at 5 kHz (``check_stability``), so
+  the limit is 500 a second (10 % of the periods at 5 kHz), not the first burst: at 50 a second
+  the supervisor switched the damper off within a minute on the VM this was developed on, where a
+  loop doing no work misses 0.1-0.8 % of its deadlines in bursts; stalls are the watchdog's
+  (``live.stall_periods``).
 
 A trip ramps the gain down over ``ramp_s`` (no force step into the structure) and latches: only
 :meth:`Supervisor.reset` (the enable service or the drill turning off and on) clears it. Engaging
@@ -46,7 +52,7 @@ class SupervisorSettings:
     accel_rms_limit_m_s2: float = 60.0
     stop_hits_per_s: int = 20
     stale_samples: int = 10
-    overruns_per_s: int = 50
+    overruns_per_s: int = 500
 
     def __post_init__(self):
         for f in fields(self):
