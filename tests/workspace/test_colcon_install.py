@@ -29,21 +29,47 @@ def _executables(package):
 PYTHON_PACKAGES = sorted(p.parent.name for p in (ROOT / 'src').glob('*/setup.py') if _executables(p.parent.name))
 
 
+class ColconBuild:
+    """A colcon build of every package of src/ into ``base/install``, as on a ROS install, started in the background.
+
+    The interfaces' rosidl build takes one to two minutes: the session starts it as soon as this
+    module is collected (tests/workspace/conftest.py), at the lowest CPU priority, so it runs while
+    the other packages' tests mostly wait on their timers instead of adding its minutes to make test.
+    """
+
+    def __init__(self, base):
+        self.base = Path(base)
+        env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV), CMAKE_PREFIX_PATH=str(VENV),
+                   PATH=f'{VENV / "bin"}{os.pathsep}{os.environ["PATH"]}')
+        self._log = open(self.base / 'colcon.log', 'w')
+        self._process = subprocess.Popen(
+            ['nice', '-n', '19', str(VENV / 'bin' / 'colcon'), '--log-base', str(self.base / 'log'), 'build',
+             '--base-paths', str(ROOT / 'src'), '--build-base', str(self.base / 'build'),
+             '--install-base', str(self.base / 'install'), '--event-handlers', 'console_direct-',
+             '--cmake-args', f'-DPython3_EXECUTABLE={sys.executable}', '-DBUILD_TESTING=OFF',
+             f'-DCMAKE_PROJECT_INCLUDE={ROOT / "tools" / "drop_missing_includes.cmake"}'],
+            cwd=self.base, env=env, stdout=self._log, stderr=subprocess.STDOUT)
+
+    def wait(self, timeout_s=1200.0):
+        """The install folder once the build succeeded (AssertionError with its log's tail if it failed)."""
+        code = self._process.wait(timeout=timeout_s)
+        self._log.close()
+        assert code == 0, (self.base / 'colcon.log').read_text()[-6000:]
+        return self.base / 'install'
+
+    def stop(self):
+        """Kill the build if it still runs (the session ended first)."""
+        if self._process.poll() is None:
+            self._process.kill()
+            self._process.wait()
+        self._log.close()
+
+
 @pytest.fixture(scope='module')
-def install(tmp_path_factory):
-    """A colcon build of every package of src/ into a temporary install, as on a ROS install."""
-    base = tmp_path_factory.mktemp('colcon')
-    env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV), CMAKE_PREFIX_PATH=str(VENV),
-               PATH=f'{VENV / "bin"}{os.pathsep}{os.environ["PATH"]}')
-    build = subprocess.run(
-        [str(VENV / 'bin' / 'colcon'), '--log-base', str(base / 'log'), 'build', '--base-paths', str(ROOT / 'src'),
-         '--build-base', str(base / 'build'), '--install-base', str(base / 'install'),
-         '--event-handlers', 'console_direct-',
-         '--cmake-args', f'-DPython3_EXECUTABLE={sys.executable}', '-DBUILD_TESTING=OFF',
-         f'-DCMAKE_PROJECT_INCLUDE={ROOT / "tools" / "drop_missing_includes.cmake"}'],
-        cwd=base, env=env, capture_output=True, text=True, timeout=1200)
-    assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
-    return base / 'install'
+def install(request, tmp_path_factory):
+    """The install of the session's colcon build (started at collection, or here when this module runs alone)."""
+    build = getattr(request.config, 'colcon_build', None) or ColconBuild(tmp_path_factory.mktemp('colcon'))
+    return build.wait()
 
 
 def _in_sourced_install(install, command):
