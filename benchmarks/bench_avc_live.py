@@ -41,7 +41,7 @@ import numpy as np
 
 from acme_avc.live_loop import OVERRAN, LiveLoop
 from acme_avc.loop import ControlLoop
-from acme_avc.realtime import make_realtime, system_facts
+from acme_avc.realtime import die_with_parent, make_realtime, system_facts
 from acme_avc.settings import load_settings
 from acme_msgs_py.domain import isolate_ros_domain
 
@@ -119,6 +119,8 @@ class _NoWork(ControlLoop):
 
 def floor_child(rate_hz, run_s):
     """Body of the floor process: the loop's real-time set-up and pacing, no work; prints its figures (JSON)."""
+    if die_with_parent(os.getppid()) is False:
+        return
     values = load_settings(ROOT / 'config' / 'avc.yaml', {'mode': 'live', 'rate_hz': rate_hz}).values
     report = make_realtime(None if values['live.cpu'] < 0 else values['live.cpu'], values['live.priority'],
                            values['live.wake_latency_us'])

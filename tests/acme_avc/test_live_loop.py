@@ -121,6 +121,28 @@ def test_asked_to_the_loop_keeps_the_cores_awake_while_it_lives_and_no_longer():
     _wait(lambda: _wake_latency_request_us() > 0, 5.0, 'the PM QoS request released')
 
 
+def _running(pid):
+    try:
+        with open(f'/proc/{pid}/stat') as stream:
+            return stream.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except FileNotFoundError:
+        return False
+
+
+def test_a_node_killed_while_its_loop_starts_leaves_no_loop_behind():
+    # The loop process takes seconds to build its controller once attached to the node's channel; the
+    # node dies then (SIGKILL: no clean-up), before the loop goes real time.
+    node = ('import time; from acme_avc.live_loop import _W_PID, LiveLoop; from acme_avc.settings import AvcSettings; '
+            f'loop = LiveLoop(AvcSettings.from_flat({SETTINGS!r}))\n'
+            'while not loop.channel.words[_W_PID]: time.sleep(0.001)\n'
+            'print(loop.pid, flush=True); time.sleep(60)')
+    parent = subprocess.Popen([sys.executable, '-c', node], stdout=subprocess.PIPE, text=True)
+    child = int(parent.stdout.readline())
+    parent.kill()
+    parent.wait()
+    _wait(lambda: not _running(child), 60.0, 'the orphaned loop process gone')
+
+
 def test_a_disabled_amplifier_drives_no_force():
     settings = AvcSettings.from_flat({**SETTINGS, 'rate_hz': 2000.0})
     plant = build_plant(settings)

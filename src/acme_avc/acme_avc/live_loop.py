@@ -365,7 +365,7 @@ class LiveLoop:
         settings_json = json.dumps(self._settings.values)
         self._process = subprocess.Popen(
             [sys.executable, '-m', 'acme_avc.loop_process', '--channel', self.channel.name,
-             '--capacity', str(self._capacity), '--settings', settings_json])
+             '--capacity', str(self._capacity), '--settings', settings_json, '--parent', str(os.getpid())])
         self._closing = threading.Event()
         self._last_start_ns = None
         # The watchdog thread must get the interpreter back within a millisecond of waking.

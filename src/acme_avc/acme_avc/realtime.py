@@ -9,8 +9,7 @@
    late (needs CAP_IPC_LOCK or a large enough memlock limit);
 4. collect, ``gc.freeze()`` and ``gc.disable()``: the loop allocates only short-lived floats,
    which reference counting frees, so a collector pass (milliseconds) would only add jitter;
-5. ``PR_SET_PDEATHSIG``: the kernel sends SIGTERM to the loop if the node that started it dies;
-6. on request (``wake_latency_us`` >= 0), a PM QoS request on ``/dev/cpu_dma_latency`` (as
+5. on request (``wake_latency_us`` >= 0), a PM QoS request on ``/dev/cpu_dma_latency`` (as
    ``cyclictest`` makes): while the loop process lives, no core enters an idle state slower to
    leave than that. On a dedicated real-time host this keeps deep C-states from delaying the
    loop's wake-ups. On this VM it does harm: idle vCPUs then poll instead of halting, the VM
@@ -18,6 +17,10 @@
    watchdog tripped in 3 runs of 6 with the request held, in none of 6 without), hence off by
    default. The kernel drops the request when the file closes, i.e. when the process exits,
    however it exits.
+
+:func:`die_with_parent`, called first thing in the loop process (before its imports take seconds),
+makes the kernel send SIGTERM to the loop when the node that started it dies, and exits at once if
+the node died before that.
 
 It also notes what this kernel offers for hard real time: a PREEMPT_RT kernel
 (``/sys/kernel/realtime``), isolated cores (``/sys/devices/system/cpu/isolated``) and RT throttling
@@ -30,8 +33,9 @@ import gc
 import os
 import signal
 import struct
+import sys
 
-__all__ = ['RealtimeReport', 'make_realtime', 'default_cpu', 'system_facts']
+__all__ = ['RealtimeReport', 'make_realtime', 'default_cpu', 'die_with_parent', 'system_facts']
 
 _MCL_CURRENT, _MCL_FUTURE = 1, 2
 _PR_SET_PDEATHSIG = 1
@@ -86,6 +90,22 @@ def default_cpu():
     return allowed[-1]
 
 
+def die_with_parent(parent_pid):
+    """SIGTERM to this process when ``parent_pid`` dies (``PR_SET_PDEATHSIG``); False if it is dead already.
+
+    The kernel only signals a death after the request: a node killed while its loop process was
+    still starting (seconds of imports) left a loop running for good, at real-time priority, on its
+    core. Hence the request first thing, then the check that the parent is still the one that
+    started us. Returns None where the request is refused (not Linux), after warning on stderr.
+    """
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0) != 0:
+        print(f'PR_SET_PDEATHSIG failed ({os.strerror(ctypes.get_errno())}): the loop may outlive its node',
+              file=sys.stderr)
+        return None
+    return os.getppid() == parent_pid
+
+
 def hold_wake_latency(latency_us):
     """Ask the kernel to keep every core's idle exit within ``latency_us`` while this process lives.
 
@@ -120,8 +140,6 @@ def make_realtime(cpu=None, priority=80, wake_latency_us=-1):
     """
     report = RealtimeReport()
     libc = ctypes.CDLL(None, use_errno=True)
-    if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0) != 0:
-        report.warnings.append(f'PR_SET_PDEATHSIG failed ({os.strerror(ctypes.get_errno())}): the loop may outlive its node')
     cpu = default_cpu() if cpu is None else int(cpu)
     if cpu >= 0:
         try:
