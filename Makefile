@@ -73,10 +73,10 @@ test: env browser
 	$(PY) -m pytest tests
 
 # make bench: every figure in about ten minutes (the live AVC loop 4 x 20 s, a 150-hole memory job,
-# the AVC plant set without its drilling runs);
-# make bench-full: the long runs the issues' figures quote (4 x 60 s, 1,000 holes, drilling on the plant set).
+# the AVC plant set without its drilling runs or its sine sweep);
+# make bench-full: the long runs the issues' figures quote (4 x 60 s, 1,000 holes, drilling and the sweep on the plant set).
 bench: env browser
-	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=150 AVC_PLANT_SET=--no-drilling
+	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=20 MEMORY_HOLES=150 AVC_PLANT_SET="--no-drilling --no-sweep"
 
 bench-full: env browser
 	@$(MAKE) --no-print-directory run-benches LIVE_LOOP_S=60 MEMORY_HOLES=1000 AVC_PLANT_SET=

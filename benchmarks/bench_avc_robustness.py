@@ -1,6 +1,6 @@
 """Benchmark: do the AVC figures hold beyond the nominal plant and the nominal sensor?
 
-Every controller is designed on the nominal model (the feedforward's schedule over the design set;
+Every controller is designed on the nominal model (the feedforward's schedule, a stability check, over the whole set;
 the thesis P+P per case searched on the nominal model as ``acme-avc-compare`` does) and then run,
 unchanged and told nothing, on:
 
@@ -10,11 +10,14 @@ unchanged and told nothing, on:
 2. the nominal plant with accelerometer offsets of +-0.5 m/s^2 (drifting 0.02 m/s^2 per s) and
    gravity along the damper axis from 10 deg of tilt (+-1.70 m/s^2);
 3. drilling profiles not used in tuning (other speeds, harmonics up to the 5th, twice the cutting
-   noise).
+   noise);
+4. the 45 N sine swept 55-90 Hz in 1 % steps, no frequency told, on the plants that move the X
+   mode across the sweep (stiffness +-10 %, Appendix C, the soft combination, casing +-20 %):
+   the velocity feedback with the feedforward (the nominal plant's sweep is acme-avc-compare's).
 
 Prints the tables and ends with ONE JSON line.
 
-    .venv/bin/python benchmarks/bench_avc_robustness.py [--no-drilling]
+    .venv/bin/python benchmarks/bench_avc_robustness.py [--no-drilling] [--no-sweep]
 """
 import argparse
 from dataclasses import replace
@@ -24,7 +27,7 @@ import time
 from acme_avc.actuator import damper_gravity_m_s2
 from acme_avc.cases import held_out_drilling, reduction, thesis_cases
 from acme_avc.closed_loop import simulate
-from acme_avc.comparison import run_one, tune_thesis
+from acme_avc.comparison import frequency_sweep, run_one, sweep_frequencies, tune_thesis
 from acme_avc.controllers import ThesisController
 from acme_avc.plant_set import plant_set
 from acme_avc.settings import AvcSettings, build_controllers, build_plant
@@ -34,11 +37,15 @@ KINDS = ('thesis_pp', 'thesis_pp_tone_ff', 'velocity_fb', 'velocity_fb_tone_ff')
 #: Column labels of the plant-set table.
 LABELS = {'thesis_pp': 'P+P', 'thesis_pp_per_case': 'P+P/case', 'thesis_pp_tone_ff': 'P+P+ff', 'velocity_fb': 'vfb',
           'velocity_fb_tone_ff': 'vfb+ff'}
+#: Plants of the sweep (4.): those whose X mode (57.6 Hz nominal) moves: 54.3 to 60.4 Hz.
+SWEEP_PLANTS = ('stiffness -10 %', 'stiffness +10 %', 'Appendix C stiffness', 'soft, light damping, heavy casing',
+                'casing -20 %', 'casing +20 %')
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--no-drilling', action='store_true', help='step and sine only on the plant set (faster)')
+    parser.add_argument('--no-sweep', action='store_true', help='skip the sine sweep on the plants that move the X mode')
     args = parser.parse_args()
     started = time.perf_counter()
     settings = AvcSettings.from_flat()
@@ -106,9 +113,40 @@ def main():
                                                     for k, o in cells.items()}
         print(f'  {case.title}: ' + ', '.join(f'{k} {100 * o.reduction:.1f} %{"" if o.within_limits(settings.limits) else "*"}'
                                             for k, o in cells.items()), flush=True)
+    if not args.no_sweep:
+        sweep_set(settings, controllers['velocity_fb_tone_ff'], figures)
     figures['wall_s'] = round(time.perf_counter() - started, 1)
     print(f'({figures["wall_s"]} s)')
     print(json.dumps(figures))
+
+
+def sweep_set(settings, controller, figures):
+    """4.: the 45 N sine sweep, no frequency told, on each plant of SWEEP_PLANTS."""
+    frequencies = sweep_frequencies()
+    names = list(SWEEP_PLANTS)
+    print('\n4. 45 N sine swept 55-90 Hz in 1 % steps, no frequency told, velocity fb + feedforward designed on the '
+          'nominal model (reduction %, * = a limit broken)')
+    print(f'{"f [Hz]":>8}' + ''.join(f'{name[:20]:>22}' for name in names), flush=True)
+    columns = {name: frequency_sweep(plant, {'vfb_ff': controller}, settings, frequencies)
+               for name, plant in plant_set(settings.dt_s, names)}
+    for i, frequency in enumerate(frequencies):
+        print(f'{frequency:8.2f}' + ''.join(f'{100 * columns[n][i]["vfb_ff"]:>20.1f}%{" " if columns[n][i]["vfb_ff_ok"] else "*"}'
+                                          for n in names))
+    summary = {}
+    for name in names:
+        rows = columns[name]
+        worst = min(rows, key=lambda row: row['vfb_ff'])
+        summary[name] = {'worst_pct': round(100 * worst['vfb_ff'], 1), 'worst_hz': round(worst['frequency_hz'], 2),
+                         'below_40': [round(row['frequency_hz'], 2) for row in rows if row['vfb_ff'] < 0.4],
+                         'worse_than_off': sum(row['vfb_ff'] < 0.0 for row in rows),
+                         'limits_broken': sum(not row['vfb_ff_ok'] for row in rows)}
+        s = summary[name]
+        print(f'  {name:<34} worst {s["worst_pct"]:5.1f} % at {s["worst_hz"]:.2f} Hz; below 40 % at '
+              f'{len(s["below_40"])} of {len(rows)} frequencies ({", ".join(f"{f:.2f}" for f in s["below_40"]) or "none"}); '
+              f'worse than the coil off at {s["worse_than_off"]}; limits broken at {s["limits_broken"]}')
+    figures['sweep_plant_set'] = {'frequencies_hz': [round(f, 2) for f in frequencies],
+                                  'reduction_pct': {n: [round(100 * row['vfb_ff'], 1) for row in columns[n]] for n in names},
+                                  'summary': summary}
 
 
 if __name__ == '__main__':

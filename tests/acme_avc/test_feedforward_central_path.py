@@ -92,3 +92,18 @@ def test_tone_near_the_x_mode_no_frequency_told(composite, plants, settings, pla
     assert not result.at_stop.any()
     assert result.thermal_rms_n.max() <= settings.limits.continuous_force_n
     assert np.abs(result.force_n).max() <= settings.limits.peak_force_n
+
+
+def test_a_harmonic_the_schedule_drops_fades_out_instead_of_holding_its_weights():
+    """Weights adapted where a harmonic ran do not match the path where it is dropped: held (under
+    the 5 s leak) they made a tone on the stiffer plant worse than the feedback alone."""
+    settings = AvcSettings.from_flat({'spindle_source': 'told'})  # no tracker: its own fade while unlocked
+    ff = build_controllers(settings, build_plant(settings), kinds=('velocity_fb_tone_ff',))['velocity_fb_tone_ff'].feedforward
+    samples = int(0.3 / DT)
+    for frequency_hz, scale, time_constant_s in ((57.0, 0.0, 0.1), (70.18, 1.0, 5.0)):  # the X mode: dropped
+        ff.set_frequency(frequency_hz)
+        ff._weights[0] = 10.0 + 0j
+        for _ in range(samples):
+            ff.step(0.0, 0.0)
+        assert ff.scales[0] == scale
+        assert abs(ff.weights[0]) == pytest.approx(10.0 * (1.0 - DT / time_constant_s) ** samples, rel=1e-6)

@@ -12,7 +12,7 @@ reaction, so a command ``+c v`` (v the nose velocity) damps the nose.
 - :class:`ToneCanceller`: adaptive feedforward at the spindle frequency (estimated from the
   accelerometer by :class:`~acme_avc.spindle.SpindleTracker`, or told) and its harmonics:
   filtered-reference LMS on a phasor per harmonic with the loop's secondary path taken from the
-  model, gains scheduled over frequency so that no plant of the design set goes unstable, leakage, the
+  model, gains scheduled over frequency so that no plant of the plant set goes unstable, leakage, the
   output held within an RMS force budget.
 - :class:`CompositeController`: feedback plus feedforward, summed (velocity feedback or the thesis P+P
   under the same feedforward).
@@ -256,7 +256,7 @@ class ToneCanceller:
     budget. Each harmonic's convergence time is at least ``delay_factor`` times the secondary path's
     group delay there (near a resonance adaptation slows down), and its gain is multiplied by the
     ``schedule`` (:mod:`acme_avc.feedforward_design`): scaled down or dropped where, at that spindle
-    frequency, the feedforward would destabilise a plant of the design set. The path each harmonic
+    frequency, the feedforward would destabilise a plant of the set. The path each harmonic
     adapts on is the model's times the schedule's correction there (where the model's path fails
     over the set: the centre of the set's paths, no plant more than half their phase spread off).
 
@@ -264,7 +264,7 @@ class ToneCanceller:
     a ``tracker`` (:class:`~acme_avc.spindle.SpindleTracker`), estimated from the accelerometer: the
     tracker is fed the measured acceleration minus the feedforward's own contribution to it (the
     weights through the secondary path), so the tone it cancels stays in view. While the tracker is
-    unlocked the weights fade out over ``unlocked_fade_s``.
+    unlocked the weights fade out over ``unlocked_fade_s``, and so do a harmonic's where the schedule drops it.
 
     Parameters
     ----------
@@ -355,6 +355,10 @@ class ToneCanceller:
                               if f * h < 0.45 / self.dt_s else 0j
                               for i, (h, r) in enumerate(zip(self.harmonics, self._rotors))]
         self.effective_convergence_s = tuple(self.convergence_time_s(f, i) for i in range(len(self.harmonics)))
+        # A harmonic the schedule drops fades out as when unlocked: its weights, adapted where it
+        # ran, no longer match the path (held under the 5 s leak they made a tone worse than the
+        # feedback alone: 0.9 % against 12.5 % on the stiffer plant at 57.2 Hz).
+        self._keep = [1.0 - self.leak if scale > 0.0 else 1.0 - self._fade for scale in self.scales]
 
     def reset(self):
         """Zero the weights and the phase; back to the told frequency (or unlocked)."""
@@ -371,6 +375,7 @@ class ToneCanceller:
             self._rotors = [1.0 + 0j] * len(self.harmonics)
             self._gains = [0j] * len(self.harmonics)
             self._contribution = [0j] * len(self.harmonics)
+            self._keep = [1.0 - self.leak] * len(self.harmonics)
 
     @property
     def weights(self):
@@ -398,10 +403,10 @@ class ToneCanceller:
             elif not abs(estimate - self.frequency_hz) < 0.01:  # re-tune for 10 mHz (NaN: first lock)
                 self.frequency_hz = estimate
                 self._apply_frequency()
-        keep = 1.0 - self.leak
+        keep = self._keep
         power = 0.0
         for i, phasor in enumerate(phasors):
-            w = keep * weights[i] - self._gains[i] * accel_m_s2 * phasor.conjugate()
+            w = keep[i] * weights[i] - self._gains[i] * accel_m_s2 * phasor.conjugate()
             weights[i] = w
             power += w.real * w.real + w.imag * w.imag
         rms = math.sqrt(0.5 * power)
