@@ -313,15 +313,16 @@ class DamperPlant:
         xu = self._xu
         n = self._n
         a_uncontrolled, stroke_d, rate_d = self._load_response.advance()
-        s = xu[self._i_stroke] + stroke_d
-        s_rate = xu[self._i_rate] + rate_d
+        # Python floats out of the state vector: numpy scalars would slow every operation downstream.
+        s = float(xu[self._i_stroke]) + stroke_d
+        s_rate = float(xu[self._i_rate]) + rate_d
         stop = end_stop_force(s, s_rate, self.rating) if abs(s) > self.rating.stroke_m else 0.0
         f = self._limiter.limit(command_n)
         xu[n] = f
         xu[n + 1] = stop + self._gravity_force_n
         out = self._out
         np.dot(self._M, xu, out=out)
-        a = out[n] + a_uncontrolled
+        a = float(out[n]) + a_uncontrolled
         xu[:n] = out[:n]
         self._accel_sensor.sample(a - self.gravity_axis_m_s2)
         self._position_sensor.sample(s)
@@ -374,7 +375,7 @@ class _StreamedLoadResponse:
         np.dot(self._M, x, out=self._out)
         x[:n] = self._out[:n]
         self._k = k + 1 if k + 1 < self._samples else 0
-        return self._out[n], stroke, rate
+        return float(self._out[n]), float(stroke), float(rate)
 
 
 def simulate(plant, controller, load_n, limits=None, sensors=SensorSpec(), supervisor=None, gravity_axis_m_s2=0.0):

@@ -331,7 +331,8 @@ class ToneCanceller:
             path = self.secondary_path(f) * (1.0 if corrections is None else corrections[i])
             # The error read at step k is demodulated with the phasor of step k-1: one rotor of phase.
             rotors.append(rotor)
-            gains.append(scale * 2.0 * (self.dt_s / tau) / (path * rotor) if f < 0.45 / self.dt_s else 0.0)
+            # Python complex, not numpy's: the per-sample arithmetic on numpy scalars is several times slower.
+            gains.append(complex(scale * 2.0 * (self.dt_s / tau) / (path * rotor)) if f < 0.45 / self.dt_s else 0j)
         return rotors, gains
 
     def convergence_time_s(self, frequency_hz, index):
@@ -351,7 +352,7 @@ class ToneCanceller:
         corrections = (None if self.schedule is None or self.schedule.path_corrections is None
                        else self.schedule.path_correction(f))
         self._rotors, self._gains = self.linear_gains(f, self.scales, corrections)
-        self._contribution = [self.secondary_path(f * h) * (1.0 if corrections is None else corrections[i]) * r
+        self._contribution = [complex(self.secondary_path(f * h) * (1.0 if corrections is None else corrections[i]) * r)
                               if f * h < 0.45 / self.dt_s else 0j
                               for i, (h, r) in enumerate(zip(self.harmonics, self._rotors))]
         self.effective_convergence_s = tuple(self.convergence_time_s(f, i) for i in range(len(self.harmonics)))

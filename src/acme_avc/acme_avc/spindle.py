@@ -165,7 +165,7 @@ class SpindleTracker:
 
     def _set(self, frequency_hz):
         low, high = self.band_hz
-        self.frequency_hz = min(max(frequency_hz, low), high)
+        self.frequency_hz = float(min(max(frequency_hz, low), high))  # a Python float: used every sample
         self._rotor = cmath.exp(-2j * math.pi * self.frequency_hz * self.dt_s)
 
     # -- per sample -------------------------------------------------------------------------------
