@@ -117,9 +117,9 @@ class _NoWork(ControlLoop):
         pass
 
 
-def floor_child(rate_hz, run_s):
+def floor_child(rate_hz, run_s, parent_pid):
     """Body of the floor process: the loop's real-time set-up and pacing, no work; prints its figures (JSON)."""
-    if die_with_parent(os.getppid()) is False:
+    if die_with_parent(parent_pid) is False:
         return
     values = load_settings(ROOT / 'config' / 'avc.yaml', {'mode': 'live', 'rate_hz': rate_hz}).values
     report = make_realtime(None if values['live.cpu'] < 0 else values['live.cpu'], values['live.priority'],
@@ -148,7 +148,7 @@ class _Never:
 
 def floor(rate_hz, run_s):
     """The machine's floor at a rate (see the module docstring): its figures (dict)."""
-    child = subprocess.Popen([sys.executable, __file__, '--floor-child', str(rate_hz), str(run_s)],
+    child = subprocess.Popen([sys.executable, __file__, '--floor-child', str(rate_hz), str(run_s), str(os.getpid())],
                              stdout=subprocess.PIPE, text=True)
     others = set()
     while child.poll() is None:
@@ -224,10 +224,12 @@ def main():
     parser.add_argument('--run-s', type=float, default=60.0, help='length of each run, s (default 60)')
     parser.add_argument('--rates', type=float, nargs='+', default=[5000.0, 10000.0], help='loop rates, Hz')
     parser.add_argument('--no-load', action='store_true', help='skip the runs under the demo cell')
-    parser.add_argument('--floor-child', nargs=2, type=float, metavar=('RATE_HZ', 'RUN_S'), help=argparse.SUPPRESS)
+    parser.add_argument('--floor-child', nargs=3, type=float, metavar=('RATE_HZ', 'RUN_S', 'PARENT_PID'),
+                        help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.floor_child:
-        floor_child(*args.floor_child)
+        rate_hz, run_s, parent_pid = args.floor_child
+        floor_child(rate_hz, run_s, int(parent_pid))
         return
     isolate_ros_domain()
     facts = system_facts()
