@@ -73,9 +73,14 @@ def browser(cell):
 
 
 def wait(driver, predicate, timeout_s=90.0, message=''):
-    """Poll ``predicate(driver)`` until truthy (its value), else fail with ``message``."""
+    """Poll ``predicate(driver)`` until truthy (its value), else fail with ``message``.
+
+    An element the page re-rendered between two calls of the predicate (stale) is polled again.
+    """
+    from selenium.common.exceptions import StaleElementReferenceException
     from selenium.webdriver.support.ui import WebDriverWait
-    return WebDriverWait(driver, timeout_s, poll_frequency=0.1).until(predicate, message)
+    return WebDriverWait(driver, timeout_s, poll_frequency=0.1,
+                         ignored_exceptions=(StaleElementReferenceException,)).until(predicate, message)
 
 
 def state(driver):
@@ -185,12 +190,13 @@ def test_a_whole_job_from_the_page_turns_the_holes_green_and_leaves_a_report(bro
     click(browser, 'release')
     wait(browser, lambda d: (state(d)['handshake'] or {}).get('state') == 'RELEASED', 120, 'release not seen')
     show(browser, 'history')
-    link = wait(browser, lambda d: d.find_element('id', 'refresh-history').click() or d.find_elements(
-        'css selector', '#history a.report[href$="holes.csv"]'), message='no report listed')[0]
-    assert 'grid_first_4--wing-l-0001' in link.get_attribute('href').lower()
+    # The list is rendered anew on every refresh: its link's address is read in the same script that finds it.
+    href = wait(browser, lambda d: d.find_element('id', 'refresh-history').click() or d.execute_script(
+        'const a = document.querySelector(\'#history a.report[href$="holes.csv"]\'); return a ? a.href : null'),
+        message='no report listed')
+    assert 'grid_first_4--wing-l-0001' in href.lower()
     text = browser.execute_async_script(
-        'const done = arguments[1]; fetch(arguments[0]).then(r => r.text()).then(done, e => done(String(e)));',
-        link.get_attribute('href'))
+        'const done = arguments[1]; fetch(arguments[0]).then(r => r.text()).then(done, e => done(String(e)));', href)
     assert text.startswith('index,hole_id,outcome') and text.count('DRILLED') == JOB_HOLES, text
     screenshot(browser, 'history')
 

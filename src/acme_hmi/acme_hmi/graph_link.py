@@ -125,7 +125,9 @@ class GraphLink:
         clamp = message['clamp']
         out['clamp'] = None if clamp is None else {
             'force_n': clamp.force, 'threshold_n': clamp.threshold, 'above': clamp.above_threshold, 'stale': clamp.stale}
-        out['trend'] = [[round(t - now, 2), round(f, 1)] for t, f in self._trend]
+        # tuple() copies the deque in one C call, which the executor thread appending to it cannot
+        # interleave (iterating it here did: "deque mutated during iteration" closed a tab's socket).
+        out['trend'] = [[round(t - now, 2), round(f, 1)] for t, f in tuple(self._trend)]
         vacuum = message['vacuum']
         out['vacuum'] = None if vacuum is None else {
             'cups': [{'name': n, 'kpa': v / 1e3, 'attached': bool(a)}
