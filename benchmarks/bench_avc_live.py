@@ -84,29 +84,26 @@ class DemoCell:
 
 
 def other_realtime_tasks():
-    """User-space SCHED_FIFO / SCHED_RR threads outside this benchmark's processes, as 'name (pid)' strings.
+    """User-space SCHED_FIFO / SCHED_RR processes not started by this benchmark, as 'name (pid)' strings.
 
     Another engineer's live loop on the same core halves what this one gets: a run that had one
     beside it says so in its figures instead of passing for this machine's.
     """
-    ours = {os.getpid()}
     found = []
     for entry in os.scandir('/proc'):
         if not entry.name.isdigit():
             continue
         try:
             with open(f'/proc/{entry.name}/stat') as stream:
-                fields = stream.read().rsplit(')', 1)[1].split()
+                head, tail = stream.read().rsplit(')', 1)
             with open(f'/proc/{entry.name}/cmdline', 'rb') as stream:
-                user_space = bool(stream.read(1))
-            name = open(f'/proc/{entry.name}/comm').read().strip()
+                user_space = bool(stream.read(1))  # kernel threads have no command line
         except OSError:
             continue
-        parent = int(fields[1])
-        if parent in ours:  # our loop processes and their children
-            continue
-        if user_space and int(fields[38]) in (os.SCHED_FIFO, os.SCHED_RR):
-            found.append(f'{name} ({entry.name})')
+        fields = tail.split()
+        ours = int(fields[1]) == os.getpid()  # the loop and floor processes
+        if user_space and not ours and int(fields[38]) in (os.SCHED_FIFO, os.SCHED_RR):
+            found.append(f'{head.split("(", 1)[1]} ({entry.name})')
     return found
 
 
