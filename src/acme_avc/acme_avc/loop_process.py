@@ -1,7 +1,8 @@
 """Entry of the live loop process: ``python -m acme_avc.loop_process`` (started by LiveLoop, not by hand).
 
 First it asks to die with its node (:func:`acme_avc.realtime.die_with_parent`). Before its
-imports (numpy, scipy, python-control and the structural model: seconds of CPU) the process raises its CPU share (nice -10, where allowed): on a loaded machine an ordinary process
+imports (numpy, scipy, python-control and the structural model: seconds of CPU) the process
+raises its CPU share (nice -10, where allowed): on a loaded machine an ordinary process
 took over a minute to start. It then runs :func:`acme_avc.live_loop.run_loop_process`, which
 makes it real time.
 """

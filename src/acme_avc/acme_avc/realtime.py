@@ -110,7 +110,7 @@ def hold_wake_latency(latency_us):
     """Ask the kernel to keep every core's idle exit within ``latency_us`` while this process lives.
 
     Returns None when the request is held, else why not (a sentence). The request is a file held
-    open (see the module docstring, step 6).
+    open (see the module docstring, step 5).
     """
     try:
         fd = os.open(_PM_QOS_DEVICE, os.O_WRONLY)
