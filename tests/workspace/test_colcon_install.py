@@ -14,6 +14,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 VENV = Path(sys.prefix)
+# Whichever test comes first waits for the session's colcon build (tests/workspace/conftest.py).
+pytestmark = pytest.mark.timeout(1500)
 
 
 def _executables(package):
@@ -27,49 +29,6 @@ def _executables(package):
 
 
 PYTHON_PACKAGES = sorted(p.parent.name for p in (ROOT / 'src').glob('*/setup.py') if _executables(p.parent.name))
-
-
-class ColconBuild:
-    """A colcon build of every package of src/ into ``base/install``, as on a ROS install, started in the background.
-
-    The interfaces' rosidl build takes one to two minutes: the session starts it as soon as this
-    module is collected (tests/workspace/conftest.py), at the lowest CPU priority, so it runs while
-    the other packages' tests mostly wait on their timers instead of adding its minutes to make test.
-    """
-
-    def __init__(self, base):
-        self.base = Path(base)
-        env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV), CMAKE_PREFIX_PATH=str(VENV),
-                   PATH=f'{VENV / "bin"}{os.pathsep}{os.environ["PATH"]}')
-        self._log = open(self.base / 'colcon.log', 'w')
-        self._process = subprocess.Popen(
-            ['nice', '-n', '19', str(VENV / 'bin' / 'colcon'), '--log-base', str(self.base / 'log'), 'build',
-             '--base-paths', str(ROOT / 'src'), '--build-base', str(self.base / 'build'),
-             '--install-base', str(self.base / 'install'), '--event-handlers', 'console_direct-',
-             '--cmake-args', f'-DPython3_EXECUTABLE={sys.executable}', '-DBUILD_TESTING=OFF',
-             f'-DCMAKE_PROJECT_INCLUDE={ROOT / "tools" / "drop_missing_includes.cmake"}'],
-            cwd=self.base, env=env, stdout=self._log, stderr=subprocess.STDOUT)
-
-    def wait(self, timeout_s=1200.0):
-        """The install folder once the build succeeded (AssertionError with its log's tail if it failed)."""
-        code = self._process.wait(timeout=timeout_s)
-        self._log.close()
-        assert code == 0, (self.base / 'colcon.log').read_text()[-6000:]
-        return self.base / 'install'
-
-    def stop(self):
-        """Kill the build if it still runs (the session ended first)."""
-        if self._process.poll() is None:
-            self._process.kill()
-            self._process.wait()
-        self._log.close()
-
-
-@pytest.fixture(scope='module')
-def install(request, tmp_path_factory):
-    """The install of the session's colcon build (started at collection, or here when this module runs alone)."""
-    build = getattr(request.config, 'colcon_build', None) or ColconBuild(tmp_path_factory.mktemp('colcon'))
-    return build.wait()
 
 
 def _in_sourced_install(install, command):
@@ -87,7 +46,6 @@ def _ros2_run(install, package, executable, args):
     return _in_sourced_install(install, find)
 
 
-@pytest.mark.timeout(1500)
 def test_drill_dry_run_through_the_ament_index(install):
     run = _ros2_run(install, 'acme_sequencer', 'drill', f'--poses {shlex.quote(str(ROOT / "samples" / "grid_5x10.txt"))} '
                     '--dry-run --settings ' + shlex.quote(str(ROOT / 'config' / 'sequencer.yaml')))
