@@ -3,10 +3,9 @@
 SHELL := /bin/bash
 VENV := .venv
 PY := $(VENV)/bin/python
-PACKAGES := acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description acme_recorder acme_ur acme_hmi
-INTERFACE_SOURCES := $(wildcard src/acme_msgs_py/msg/*.msg src/acme_msgs_py/srv/*.srv \
-	src/acme_msgs_py/action/*.action src/acme_msgs_py/acme_msgs_py/*.py) \
-	src/acme_msgs_py/CMakeLists.txt src/acme_msgs_py/package.xml $(wildcard config/*.yaml)
+PACKAGES := acme_common acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description acme_recorder acme_ur acme_hmi
+INTERFACE_SOURCES := $(wildcard src/acme_msgs/msg/*.msg src/acme_msgs/srv/*.srv src/acme_msgs/action/*.action) \
+	src/acme_msgs/CMakeLists.txt src/acme_msgs/package.xml
 ABS_VENV = $(abspath $(VENV))
 UPSTREAM_INTERFACES := tf2_msgs ur_msgs ur_dashboard_msgs
 UPSTREAM_SOURCES := $(shell find src/upstream_interfaces -type f)
@@ -36,7 +35,7 @@ endef
 
 # The interface package is a plain ament_cmake/rosidl package; here it installs into the venv.
 $(VENV)/.interfaces: $(VENV)/.installed $(INTERFACE_SOURCES) tools/drop_missing_includes.cmake
-	$(call build_interfaces,acme_msgs_py,src/acme_msgs_py)
+	$(call build_interfaces,acme_msgs,src/acme_msgs)
 	touch $@
 
 # tf2_msgs, ur_msgs, ur_dashboard_msgs (not on PyPI): built from their upstream definitions

@@ -43,7 +43,7 @@ from acme_avc.live_loop import OVERRAN, LiveLoop
 from acme_avc.loop import ControlLoop
 from acme_avc.realtime import die_with_parent, make_realtime, system_facts
 from acme_avc.settings import load_settings
-from acme_msgs_py.domain import isolate_ros_domain
+from acme_common.domain import isolate_ros_domain
 
 ROOT = Path(__file__).resolve().parents[1]
 

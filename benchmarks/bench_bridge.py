@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from acme_msgs_py.domain import isolate_ros_domain
+from acme_common.domain import isolate_ros_domain
 
 NAMESPACE = '/acme_bench'
 CLOCK_TICKS_S = os.sysconf('SC_CLK_TCK')
@@ -66,8 +66,8 @@ class Probe:
         import rclpy
         from acme_sequencer.action_client import LockedActionClient   # rclpy's send/response race
         from rclpy.executors import SingleThreadedExecutor
-        from acme_msgs_py.action import MoveTo
-        from acme_msgs_py.msg import ClampForce, ToolState
+        from acme_msgs.action import MoveTo
+        from acme_msgs.msg import ClampForce, ToolState
         from sensor_msgs.msg import JointState
         from std_srvs.srv import SetBool
 

@@ -36,8 +36,8 @@ class Watch:
         from rclpy.qos import qos_profile_sensor_data
         from sensor_msgs.msg import JointState
 
-        from acme_msgs_py.graph import graph_ros_args
-        from acme_msgs_py.msg import ToolState
+        from acme_common.graph import graph_ros_args
+        from acme_msgs.msg import ToolState
 
         self.node = Node(f'bench_hmi_{uuid.uuid4().hex[:6]}', cli_args=graph_ros_args([], namespace),
                          use_global_arguments=False)

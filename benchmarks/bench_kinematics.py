@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 import acme_kinematics as ak
-from acme_msgs_py.domain import isolate_ros_domain
+from acme_common.domain import isolate_ros_domain
 
 BATCH_SIZE = 1_000_000
 LOOP_SIZE = 20_000
@@ -43,8 +43,8 @@ def _timed(fn):
 def service_round_trip_ms():
     import rclpy
     import rclpy.executors
-    from acme_msgs_py.conversions import matrix_to_pose
-    from acme_msgs_py.srv import InverseKinematics
+    from acme_common.conversions import matrix_to_pose
+    from acme_msgs.srv import InverseKinematics
 
     isolate_ros_domain()
     namespace = f'/bench_kinematics_{os.getpid()}'

@@ -51,7 +51,7 @@ def cycle_time(context, holes, speed, journal_dir, load_cell_hz):
     from acme_sequencer.cell import GraphProcesses
     from acme_sequencer.drill_cli import DrillClient
     from acme_sequencer.report import mean_hole_cycle_s, phase_breakdown
-    from acme_msgs_py.graph import graph_ros_args
+    from acme_common.graph import graph_ros_args
     from acme_sequencer.sequencer_node import SequencerNode
 
     namespace = '/acme_bench'
@@ -150,7 +150,7 @@ def plan_figures(count):
     os.environ.setdefault('ACME_CONFIG_DIR', str(ROOT / 'config'))
     from dataclasses import replace
 
-    from acme_msgs_py.action import DrillSequence
+    from acme_msgs.action import DrillSequence
     from acme_sequencer.poses import HolePose
     from acme_sequencer.sequence import Event, TaskSequence
     from acme_sequencer.sequencer_node import feedback_for
@@ -222,7 +222,7 @@ def main(argv=None):
               f'{row["peak_rss_mib"]:.0f} MiB (+{row["rss_growth_mib"]:.0f} MiB over the imports), one feedback '
               f'message mid-job {row["feedback_us"]:.0f} us', flush=True)
 
-    from acme_msgs_py.domain import isolate_ros_domain
+    from acme_common.domain import isolate_ros_domain
     isolate_ros_domain()
     os.environ.setdefault('ACME_CONFIG_DIR', str(ROOT / 'config'))
     import rclpy

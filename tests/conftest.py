@@ -7,7 +7,7 @@ import functools
 import sys
 import threading
 
-from acme_msgs_py.domain import isolate_ros_domain
+from acme_common.domain import isolate_ros_domain
 
 isolate_ros_domain()
 

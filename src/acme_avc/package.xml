@@ -9,7 +9,8 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>acme_msgs_py</exec_depend>
+  <exec_depend>acme_msgs</exec_depend>
+  <exec_depend>acme_common</exec_depend>
   <exec_depend>acme_kinematics</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

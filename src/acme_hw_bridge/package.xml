@@ -11,7 +11,8 @@
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
-  <exec_depend>acme_msgs_py</exec_depend>
+  <exec_depend>acme_msgs</exec_depend>
+  <exec_depend>acme_common</exec_depend>
   <exec_depend>acme_kinematics</exec_depend>
   <exec_depend>acme_description</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

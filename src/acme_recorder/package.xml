@@ -8,7 +8,8 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>acme_msgs_py</exec_depend>
+  <exec_depend>acme_msgs</exec_depend>
+  <exec_depend>acme_common</exec_depend>
   <exec_depend>action_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -9,7 +9,8 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>acme_msgs_py</exec_depend>
+  <exec_depend>acme_msgs</exec_depend>
+  <exec_depend>acme_common</exec_depend>
   <exec_depend>acme_kinematics</exec_depend>
   <exec_depend>acme_hw_bridge</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
-from acme_msgs_py.msg import AvcTelemetry, ToolState
+from acme_msgs.msg import AvcTelemetry, ToolState
 from acme_avc.actuator import damper_gravity_m_s2
 from acme_avc.avc_node import AvcNode
 

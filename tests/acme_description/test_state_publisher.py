@@ -19,7 +19,7 @@ import acme_kinematics as ak
 from acme_description import Mount, matrix_from_xyz_rpy, robot_description
 from acme_description.joint_states import axis_joint_state, axis_state_to_vector
 from acme_description.state_publisher import StatePublisher
-from acme_msgs_py.conversions import matrix_from_quaternion
+from acme_common.conversions import matrix_from_quaternion
 
 pytestmark = pytest.mark.timeout(60)
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)

@@ -26,11 +26,11 @@ from acme_description import URDF_JOINT_NAMES, axis_coordinates
 from acme_hw_bridge.bridge_node import BridgeNode, BridgeSettings
 from acme_hw_bridge.interlocks import InterlockConfig
 from acme_hw_bridge.sim import SimConfig
-from acme_msgs_py.action import Drill, MoveTo
-from acme_msgs_py.conversions import matrix_to_pose, pose_to_matrix
-from acme_msgs_py.joints import JOINT_NAMES
-from acme_msgs_py.msg import ClampForce, MachineState, ToolState, VacuumState
-from acme_msgs_py.srv import InjectFault
+from acme_msgs.action import Drill, MoveTo
+from acme_common.conversions import matrix_to_pose, pose_to_matrix
+from acme_common.joints import JOINT_NAMES
+from acme_msgs.msg import ClampForce, MachineState, ToolState, VacuumState
+from acme_msgs.srv import InjectFault
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Clock

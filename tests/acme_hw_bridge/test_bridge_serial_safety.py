@@ -6,7 +6,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
 from acme_hw_bridge.serial.dynamixel import HardwareError
-from acme_msgs_py.msg import MachineState
+from acme_msgs.msg import MachineState
 
 from .test_bridge_node import D1_MAX_M, PANEL_D1_M, serial_graph
 

@@ -37,7 +37,7 @@ def echoed():
     message.header.frame_id = 'acme_base'
     message.header.stamp.sec = 42
     node.create_timer(0.05, lambda: joint_states.publish(message))
-    handshake_type = import_message_type('acme_msgs_py/msg/CellHandshake')
+    handshake_type = import_message_type('acme_msgs/msg/CellHandshake')
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     handshake = node.create_publisher(handshake_type, 'cell_handshake', latched)
     handshake.publish(handshake_type(state=handshake_type.READY_FOR_PLACEMENT, job_id='job-7', detail='homed'))
@@ -88,7 +88,7 @@ def test_without_a_topic_lists_topics_with_types(echoed):
     returncode, stdout, stderr = echoed['list']
     assert returncode == 0, stderr
     assert f'{NAMESPACE}/joint_states [sensor_msgs/msg/JointState]' in stdout.splitlines()
-    assert f'{NAMESPACE}/cell_handshake [acme_msgs_py/msg/CellHandshake]' in stdout.splitlines()
+    assert f'{NAMESPACE}/cell_handshake [acme_msgs/msg/CellHandshake]' in stdout.splitlines()
 
 
 @pytest.mark.parametrize('type_name, error', [

@@ -6,8 +6,8 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 
-from acme_msgs_py.joints import JOINT_NAMES
-from acme_msgs_py.msg import MachineState
+from acme_common.joints import JOINT_NAMES
+from acme_msgs.msg import MachineState
 
 from .test_bridge_node import LATCHED, PRESS_D1_M, TIMEOUT_S, Graph, _wait_future
 

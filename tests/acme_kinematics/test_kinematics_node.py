@@ -10,8 +10,8 @@ from rclpy.parameter import Parameter
 
 import acme_kinematics as ak
 from acme_kinematics.kinematics_node import KinematicsNode
-from acme_msgs_py.conversions import joint_state_to_vector, joint_vector_to_state, matrix_to_pose, pose_to_matrix
-from acme_msgs_py.srv import BatchInverseKinematics, ForwardKinematics, InverseKinematics
+from acme_common.conversions import joint_state_to_vector, joint_vector_to_state, matrix_to_pose, pose_to_matrix
+from acme_msgs.srv import BatchInverseKinematics, ForwardKinematics, InverseKinematics
 
 NAMESPACE = '/acme_test'
 

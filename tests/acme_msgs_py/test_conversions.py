@@ -4,9 +4,9 @@ import pytest
 from sensor_msgs.msg import JointState
 
 import acme_kinematics as ak
-from acme_msgs_py.conversions import (joint_state_to_vector, joint_vector_to_state, matrix_to_pose,
+from acme_common.conversions import (joint_state_to_vector, joint_vector_to_state, matrix_to_pose,
                                       pose_to_matrix, quaternion_from_matrix)
-from acme_msgs_py.joints import JOINT_NAMES
+from acme_common.joints import JOINT_NAMES
 
 
 def test_pose_round_trip_over_random_rotations():

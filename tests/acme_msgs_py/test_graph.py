@@ -1,5 +1,5 @@
 """Graph arguments: every node of a graph in its namespace, with the clock remapped into it."""
-from acme_msgs_py.graph import graph_ros_args
+from acme_common.graph import graph_ros_args
 
 
 def test_namespace_and_clock_are_added_with_the_default_namespace():

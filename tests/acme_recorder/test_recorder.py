@@ -13,8 +13,8 @@ from rclpy.parameter import Parameter
 from rosbags.highlevel import AnyReader
 
 from acme_description.state_publisher import StatePublisher
-from acme_msgs_py.graph import graph_ros_args
-from acme_msgs_py.msg import CellHandshake, ClampForce
+from acme_common.graph import graph_ros_args
+from acme_msgs.msg import CellHandshake, ClampForce
 from acme_recorder.bag import BagWriter
 from acme_recorder.definitions import DefinitionNotFoundError, message_definition, type_hash
 from acme_recorder.recorder_node import Recorder
@@ -83,7 +83,7 @@ def test_a_job_is_recorded_and_reads_back_as_published(graph, client, ros, tmp_p
                 f'{ns}/tcp_pose', f'{ns}/cell_handshake', f'{ns}/drill_sequence/_action/feedback',
                 f'{ns}/drill_sequence/_action/status', '/diagnostics', '/tf', '/tf_static', f'{ns}/journal'}
     assert expected <= set(messages), f'missing {expected - set(messages)}'
-    assert types[f'{ns}/drill_sequence/_action/feedback'] == 'acme_msgs_py/action/DrillSequence_FeedbackMessage'
+    assert types[f'{ns}/drill_sequence/_action/feedback'] == 'acme_msgs/action/DrillSequence_FeedbackMessage'
     # Recorded and published clamp-force samples agree where both saw them, and that is nearly all of them
     # (the probe and the recorder are two best-effort subscribers of one publisher; either may drop some).
     recorded = {(m.header.stamp.sec, m.header.stamp.nanosec): m.force for _, m in messages[f'{ns}/clamp_force']}
@@ -122,9 +122,9 @@ def test_bag_writer_refuses_an_existing_directory_and_unknown_types(tmp_path):
 
 
 def test_definitions_and_hashes_are_the_installed_ones():
-    text = message_definition('acme_msgs_py/msg/ClampForce')
+    text = message_definition('acme_msgs/msg/ClampForce')
     assert 'MSG: std_msgs/Header' in text and 'MSG: builtin_interfaces/Time' in text
     # The hash the middleware announces for the type (JointState: the one every Jazzy system shows).
     assert type_hash('sensor_msgs/msg/JointState') == \
         'RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e'
-    assert type_hash('acme_msgs_py/action/DrillSequence_FeedbackMessage').startswith('RIHS01_')
+    assert type_hash('acme_msgs/action/DrillSequence_FeedbackMessage').startswith('RIHS01_')

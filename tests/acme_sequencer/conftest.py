@@ -46,7 +46,7 @@ class Graph:
         from rclpy.parameter import Parameter
 
         from acme_kinematics.kinematics_node import KinematicsNode
-        from acme_msgs_py.graph import graph_ros_args
+        from acme_common.graph import graph_ros_args
         from acme_sequencer.sequencer_node import SequencerNode
 
         self.namespace = namespace
@@ -81,9 +81,9 @@ class Client:
         from sensor_msgs.msg import JointState
         from std_srvs.srv import SetBool
 
-        from acme_msgs_py.conversions import joint_state_to_vector
-        from acme_msgs_py.msg import CellHandshake, ToolState
-        from acme_msgs_py.srv import InjectFault
+        from acme_common.conversions import joint_state_to_vector
+        from acme_msgs.msg import CellHandshake, ToolState
+        from acme_msgs.srv import InjectFault
         from acme_sequencer.drill_cli import DrillClient
 
         self.drill_client = DrillClient(namespace, context=context)

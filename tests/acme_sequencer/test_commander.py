@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from acme_msgs_py.msg import CellHandshake
+from acme_msgs.msg import CellHandshake
 from acme_sequencer.commander import AcmeCommander, TaskResult
 from acme_sequencer.poses import HolePose, load_poses
 from acme_sequencer.sequence import Outcome

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from acme_msgs_py.msg import CellHandshake
+from acme_msgs.msg import CellHandshake
 from acme_sequencer.journal import HoleJournal, Resume
 from acme_sequencer.planning import ActuatorSpeeds
 from acme_sequencer.poses import HolePose, load_poses

@@ -23,7 +23,7 @@ def watch(namespace):
     from rclpy.qos import qos_profile_sensor_data
     from sensor_msgs.msg import JointState
 
-    from acme_msgs_py.msg import ToolState
+    from acme_msgs.msg import ToolState
 
     rclpy.init()
     node = Node('pi_watch', namespace=namespace)

@@ -154,7 +154,7 @@ def test_link_down_mid_hole_then_resume(hosts, tmp_path):
     records = [json.loads(line) for line in journal.path.read_text().splitlines() if line.strip()]
     drill_ons = [r['hole'] for r in records if r.get('event') == 'drill_on']
     assert len(drill_ons) == len(set(drill_ons)), f'a hole drilled twice: {drill_ons}'
-    drilled, skipped, unconfirmed = 0, 2, 3                # acme_msgs_py/HoleResult outcomes
+    drilled, skipped, unconfirmed = 0, 2, 3                # acme_msgs/HoleResult outcomes
     assert resumed['holes'][hole] == unconfirmed, resumed   # started, never confirmed: not drilled again
     for other in set(resumed['holes']) - {hole}:             # every other hole drilled exactly once in all
         assert [first['holes'][other], resumed['holes'][other]] in ([drilled, skipped], [skipped, drilled]), \

@@ -65,5 +65,5 @@ def test_every_package_has_its_executables_where_ros2_run_looks(install, package
 
 
 def test_the_interfaces_come_from_the_install(install):
-    where = _in_sourced_install(install, 'python -c "import acme_msgs_py.msg as m; print(m.__file__)"')
-    assert where.stdout.strip().startswith(str(install / 'acme_msgs_py')), where.stdout + where.stderr
+    where = _in_sourced_install(install, 'python -c "import acme_msgs.msg as m; print(m.__file__)"')
+    assert where.stdout.strip().startswith(str(install / 'acme_msgs')), where.stdout + where.stderr

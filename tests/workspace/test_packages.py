@@ -53,7 +53,8 @@ def test_ament_python_layout(name):
     assert 'setuptools.build_meta' in (package_dir / 'pyproject.toml').read_text()
 
 
-@pytest.mark.parametrize('name', PYTHON_PACKAGES)
+# acme_common holds helpers only; every other ament_python package has programs.
+@pytest.mark.parametrize('name', [name for name in PYTHON_PACKAGES if name != 'acme_common'])
 def test_every_executable_resolves_to_a_function(name):
     scripts = _console_scripts(name)
     assert scripts
@@ -67,7 +68,7 @@ def test_every_executable_resolves_to_a_function(name):
 @pytest.mark.parametrize('name', PYTHON_PACKAGES)
 def test_imported_ros_packages_are_declared(name):
     declared = {d.name for d in parse_package(str(ROOT / 'src' / name / 'package.xml')).exec_depends}
-    ros_packages = {'rclpy', 'acme_msgs_py', 'acme_kinematics', 'acme_hw_bridge', 'sensor_msgs', 'geometry_msgs',
+    ros_packages = {'rclpy', 'acme_msgs', 'acme_common', 'acme_kinematics', 'acme_hw_bridge', 'sensor_msgs', 'geometry_msgs',
                     'diagnostic_msgs', 'std_srvs', 'std_msgs', 'rosgraph_msgs', 'lifecycle_msgs',
                     'builtin_interfaces', 'rcl_interfaces', 'action_msgs', 'acme_avc', 'acme_description', 'tf2_msgs',
                     'ur_msgs', 'ur_dashboard_msgs', 'acme_sequencer', 'acme_recorder'}

@@ -14,7 +14,7 @@ Run: ``acme-avc --ros-args -r __ns:=/acme --params-file config/avc.yaml`` (or ``
 - Follows the tilts in ``joint_states`` (sensor_msgs/JointState; ``acme_tilt_a``, ``acme_tilt_b``,
   rad): gravity along the damper axis (``gravity_base_m_s2`` in {0}) goes to the loop, whose
   controller feeds the moving mass's weight forward.
-- Publishes ``avc/telemetry`` (acme_msgs_py/AvcTelemetry: with the spindle frequency the
+- Publishes ``avc/telemetry`` (acme_msgs/AvcTelemetry: with the spindle frequency the
   feedforward tracks, its lock, and the gravity fed forward) at ``telemetry_rate_hz`` and
   ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at a tenth of it and on every supervisor trip.
 - Parameters from config/avc.yaml, validated at start-up and on every change: a limit beyond the
@@ -30,9 +30,9 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
-from acme_msgs_py.graph import run_node
-from acme_msgs_py.joints import JOINT_NAMES, TILT_A, TILT_B
-from acme_msgs_py.msg import AvcTelemetry, ToolState
+from acme_common.graph import run_node
+from acme_common.joints import JOINT_NAMES, TILT_A, TILT_B
+from acme_msgs.msg import AvcTelemetry, ToolState
 
 from .actuator import damper_gravity_m_s2
 

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .cases import METRIC_WINDOW_S, THESIS_REDUCTIONS, reduction, thesis_cases
 from .comparison import (ROBUST_GRID, frequency_sweep, run_cases, run_one, sweep_frequencies, tone_bounds, tune_thesis,

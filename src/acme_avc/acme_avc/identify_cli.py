@@ -35,7 +35,7 @@ import time
 
 import numpy as np
 
-from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from . import plant_id
 from .cases import thesis_cases

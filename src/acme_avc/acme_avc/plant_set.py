@@ -64,7 +64,7 @@ def plant_variants():
         for y_name, y in (('y0', limits.y_min_m), ('y1', limits.y_max_m)):
             variants.append(PlantVariant(f'corner {x_name}{y_name}', _pose(x, y)))
     centre = ak.JointLimits().centre_q()
-    for axis, index in (('B', 3), ('A', 4)):  # theta4 is tilt B, theta5 tilt A (acme_msgs_py.joints)
+    for axis, index in (('B', 3), ('A', 4)):  # theta4 is tilt B, theta5 tilt A (acme_common.joints)
         for sign in (-1.0, 1.0):
             q = list(centre)
             q[index] = sign * tilt

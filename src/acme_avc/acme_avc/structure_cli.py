@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 import acme_kinematics as ak
 
@@ -44,7 +44,7 @@ def _parse(argv):
 def _load_params(path):
     """(StructureParams, where they came from): ``path``, else the project's structure.yaml, else the thesis."""
     if path is None:
-        from acme_msgs_py.config_files import find_config
+        from acme_common.config_files import find_config
 
         try:
             path = str(find_config('structure.yaml'))

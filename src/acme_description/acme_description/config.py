@@ -8,7 +8,7 @@ import math
 import yaml
 
 import acme_kinematics as ak
-from acme_msgs_py.config_files import find_config
+from acme_common.config_files import find_config
 
 from .model import Mount
 

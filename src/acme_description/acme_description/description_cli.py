@@ -10,7 +10,7 @@ Exit status: 0 written, 2 bad configuration or arguments.
 import sys
 from pathlib import Path
 
-from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .config import load_description_settings, load_kinematic_model
 from .model import robot_description

@@ -3,7 +3,7 @@
 The bridge measures the CoreXY *motors* (belt travels LA, LB); the URDF's joints are the carriage
 axes X = (LA + LB)/2 and Y = (LB - LA)/2. Velocities map the same way; belt pulls map by power
 (F_A vA + F_B vB = F_X vX + F_Y vY): F_X = F_A + F_B, F_Y = F_B - F_A. The motor sample itself
-goes out unchanged on ``motor_states`` (``acme_msgs_py.joints.JOINT_NAMES``).
+goes out unchanged on ``motor_states`` (``acme_common.joints.JOINT_NAMES``).
 """
 from sensor_msgs.msg import JointState
 

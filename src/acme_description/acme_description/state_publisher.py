@@ -28,8 +28,8 @@ from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
 import acme_kinematics as ak
-from acme_msgs_py.conversions import quaternion_from_matrix
-from acme_msgs_py.graph import run_node
+from acme_common.conversions import quaternion_from_matrix
+from acme_common.graph import run_node
 
 from .config import DescriptionSettings, load_kinematic_model
 from .model import (BASE_LINK, LINK_NAMES, MOUNT_LINK, TCP_LINK, URDF_JOINT_NAMES, chain_joints, joint_transform,

@@ -15,7 +15,7 @@ from collections import deque
 import numpy as np
 
 import acme_kinematics as ak
-from acme_msgs_py.joints import JOINT_NAMES
+from acme_common.joints import JOINT_NAMES
 
 __all__ = ['GraphLink', 'JOG_AXES']
 
@@ -61,8 +61,8 @@ class GraphLink:
         from sensor_msgs.msg import JointState
         from std_srvs.srv import Trigger
 
-        from acme_msgs_py.action import MoveTo
-        from acme_msgs_py.msg import AvcTelemetry, CellHandshake, ClampForce, ToolState, VacuumState
+        from acme_msgs.action import MoveTo
+        from acme_msgs.msg import AvcTelemetry, CellHandshake, ClampForce, ToolState, VacuumState
         from acme_sequencer.drill_cli import DrillClient
 
         self.limits = limits
@@ -283,7 +283,7 @@ class GraphLink:
 
 
 def _joint_vector(message):
-    from acme_msgs_py.conversions import joint_state_to_vector
+    from acme_common.conversions import joint_state_to_vector
     return joint_state_to_vector(message)
 
 

@@ -13,7 +13,7 @@ import socket
 import sys
 from pathlib import Path
 
-from acme_msgs_py.cli import exits_quietly_on_closed_pipe
+from acme_common.cli import exits_quietly_on_closed_pipe
 
 __all__ = ['main', 'load_panel_settings', 'HMI_EXIT_CODES']
 
@@ -30,7 +30,7 @@ def load_panel_settings(path=None):
     """config/hmi.yaml's ``hmi:`` section over the defaults; ValueError names an unknown or bad key."""
     import yaml
 
-    from acme_msgs_py.config_files import find_config
+    from acme_common.config_files import find_config
     values = dict(_DEFAULTS)
     try:
         path = Path(path) if path else find_config('hmi.yaml')
@@ -53,7 +53,7 @@ def load_panel_settings(path=None):
 
 
 def _parse_args(argv):
-    from acme_msgs_py.cli import program_parser
+    from acme_common.cli import program_parser
     parser = program_parser('acme-hmi', 'acme_hmi', __doc__.split('\n\n')[0], HMI_EXIT_CODES,
                             epilog=__doc__.split('\n\n')[1])
     parser.add_argument('--namespace', default='/acme', help='the ACME graph namespace (default /acme)')

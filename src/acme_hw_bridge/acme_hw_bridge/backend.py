@@ -8,7 +8,7 @@ Conventions (shared with the whole stack)
 ------------------------------------------
 - SI units everywhere: m, rad, m/s, rad/s, N, Pa, s. Units are in the field names.
 - Joint vector q = (d1, LA, LB, theta4, theta5), in the order of
-  ``acme_msgs_py.joints.JOINT_NAMES``: Z stroke, CoreXY motor A and B belt travel, tilt B (pitch),
+  ``acme_common.joints.JOINT_NAMES``: Z stroke, CoreXY motor A and B belt travel, tilt B (pitch),
   tilt A (roll). d1 larger = nose farther from the panel; d1 = 0.076 m is fully retracted (home).
   Pressing onto the panel = d1 decreasing below the contact height.
 - Times are seconds on the backend's own time base, returned by :meth:`Backend.now_s`:

@@ -13,12 +13,12 @@ Topics published (relative names, so they land in the graph's namespace), from *
   the sample time; effort[0] is the Z actuator force (N). Under a sim speed-up the loop's wall-clock cap
   (``max_loop_rate_hz``) bounds it: about 20 Hz of sim time at 10 x real time.
 - ``motor_states`` (sensor_msgs/JointState): the same sample as the motors measure it, in the names
-  of ``acme_msgs_py.joints.JOINT_NAMES`` (d1, CoreXY belt travels LA and LB, tilts): what the sequencer reads.
+  of ``acme_common.joints.JOINT_NAMES`` (d1, CoreXY belt travels LA and LB, tilts): what the sequencer reads.
 - ``tcp_pose`` (geometry_msgs/PoseStamped, frame ``acme_base``): ``acme_kinematics.fpk`` of the
   same sample, same rate.
-- ``clamp_force`` (acme_msgs_py/ClampForce): one message per HX711 sample (10 or 80 Hz), plus a
+- ``clamp_force`` (acme_msgs/ClampForce): one message per HX711 sample (10 or 80 Hz), plus a
   ``stale: true`` message at ``status_rate_hz`` while no sample arrives.
-- ``vacuum`` (acme_msgs_py/VacuumState) and ``tool_state`` (acme_msgs_py/ToolState) at
+- ``vacuum`` (acme_msgs/VacuumState) and ``tool_state`` (acme_msgs/ToolState) at
   ``status_rate_hz`` (default 20 Hz); ``tool_state.fault`` lists the latched faults (``'; '``-separated,
   e.g. ``vacuum_lost: cup_2``), empty when healthy.
 - ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) every ``diagnostics_period_s``: one status per
@@ -26,7 +26,7 @@ Topics published (relative names, so they land in the graph's namespace), from *
   sample rate, staleness and latched faults, ``bridge: node`` (lifecycle state, publish rates and
   jitter, latched faults, last fault reaction) and ``bridge: backend <device>`` (the backend's own
   details, ``Backend.diagnostics()``). Levels: ERROR with a fault, STALE when stale, else OK.
-- ``machine_state`` (acme_msgs_py/MachineState, latched: transient_local, depth 1) on every change and
+- ``machine_state`` (acme_msgs/MachineState, latched: transient_local, depth 1) on every change and
   every ``machine_state_period_s``: the mode (``machine_state.MachineMode``: e-stop, fault, referencing,
   unreferenced, drilling, pressing, moving, ready, the first that applies), whether commands are
   accepted, the references, the effective speed and acceleration limits, every latched fault.
@@ -37,7 +37,7 @@ Topics published (relative names, so they land in the graph's namespace), from *
 Commands (refused with the reason unless the node is *active*; ``drill`` off and ``stop_all`` are
 accepted whenever the backend is open):
 
-- action ``move_to`` (acme_msgs_py/MoveTo): JOINT mode (``joint_target.name`` selects the joints,
+- action ``move_to`` (acme_msgs/MoveTo): JOINT mode (``joint_target.name`` selects the joints,
   the others hold; no names = all five) or CARTESIAN (``tcp_target`` through IPK). The move runs in
   phases so that the nose never travels pressed: Z up first when the target is higher, then X-Y and
   tilts, then Z down. ``speed_scale`` (0, 1] scales every joint's maximum speed; the joints of a
@@ -47,7 +47,7 @@ accepted whenever the backend is open):
   Every descent is guarded at ``interlocks.max_clamp_force_n`` anyway. Feedback at ``status_rate_hz``.
   One goal at a time: a new goal, ``stop_all``, ``home`` or a fault ends the running one (aborted,
   with the reason). Cancel: drill off, motion stopped, Z retracted.
-- action ``drill`` (acme_msgs_py/Drill): one hole, owned and bounded by the bridge (``drilling``):
+- action ``drill`` (acme_msgs/Drill): one hole, owned and bounded by the bridge (``drilling``):
   ``duration`` of on-time, optionally until the feed-stroke end sensor (``until_feed_end``),
   ``timeout`` (<= ``interlocks.drill_max_on_s``), feedback of the feed, cancel (drill off, Z
   retracted). Refused while any axis moves or a motion goal runs; motion is refused while it runs.
@@ -66,7 +66,7 @@ accepted whenever the backend is open):
   retracts Z, then moves X-Y and tilts to ``acme_kinematics.HOME_Q``; answers when home is reached
   (success) or with the faults that remain latched.
 - ``stop_all`` (std_srvs/Trigger): drill off, X-Y and tilts braked, Z retracted; answers at once.
-- ``inject_fault`` (acme_msgs_py/InjectFault): sim backend only (see ``sim.plant``).
+- ``inject_fault`` (acme_msgs/InjectFault): sim backend only (see ``sim.plant``).
 
 Faults (``interlocks.py``): vacuum lost on a cup, load cell stale / stuck / noisy, clamp lost while
 drilling, drill on longer than ``interlocks.drill_max_on_s`` (``drill_timeout``: a dead-man for a
@@ -109,7 +109,7 @@ import threading
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 
 import acme_kinematics as ak
-from acme_msgs_py.graph import run_node
+from acme_common.graph import run_node
 
 from .backend import Backend, BackendError, JointGoal, MachineState
 from .commands import CommandInterfaces

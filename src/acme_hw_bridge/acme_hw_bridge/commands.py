@@ -16,10 +16,10 @@ from std_srvs.srv import SetBool, Trigger
 from unique_identifier_msgs.msg import UUID
 
 import acme_kinematics as ak
-from acme_msgs_py.action import Drill, MoveTo
-from acme_msgs_py.conversions import joint_vector_to_state, pose_to_matrix
-from acme_msgs_py.joints import JOINT_NAMES
-from acme_msgs_py.srv import InjectFault
+from acme_msgs.action import Drill, MoveTo
+from acme_common.conversions import joint_vector_to_state, pose_to_matrix
+from acme_common.joints import JOINT_NAMES
+from acme_msgs.srv import InjectFault
 
 from .backend import BackendError, FaultInjection, FaultKind, MachineState
 from .control import ControlLoop

@@ -6,7 +6,7 @@ from collections.abc import Mapping
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from acme_msgs_py.joints import JOINT_NAMES
+from acme_common.joints import JOINT_NAMES
 
 from .backend import MachineState, Subsystem
 from .control import ControlLoop

@@ -19,7 +19,7 @@ _STOP_CODES = (FaultCode.EMERGENCY_STOP, FaultCode.COBOT_STOP)
 
 
 class MachineMode(enum.Enum):
-    """The modes of ``acme_msgs_py/MachineState`` (value: the message's constant)."""
+    """The modes of ``acme_msgs/MachineState`` (value: the message's constant)."""
 
     UNREFERENCED = 0
     REFERENCING = 1

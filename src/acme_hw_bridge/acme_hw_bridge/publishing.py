@@ -22,10 +22,10 @@ from sensor_msgs.msg import JointState
 
 import acme_kinematics as ak
 from acme_description.joint_states import axis_joint_state
-from acme_msgs_py.conversions import joint_vector_to_state, matrix_to_pose
-from acme_msgs_py.joints import JOINT_NAMES
-from acme_msgs_py.msg import ClampForce, ToolState, VacuumState
-from acme_msgs_py.msg import MachineState as MachineStateMsg
+from acme_common.conversions import joint_vector_to_state, matrix_to_pose
+from acme_common.joints import JOINT_NAMES
+from acme_msgs.msg import ClampForce, ToolState, VacuumState
+from acme_msgs.msg import MachineState as MachineStateMsg
 
 from .backend import MachineState, Subsystem
 from .control import ControlLoop

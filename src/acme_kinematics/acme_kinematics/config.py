@@ -61,11 +61,11 @@ def parse_config(document, source='kinematics.yaml'):
 
 def load_config(path=None):
     """KinematicsConfig of a kinematics params file (default: ``kinematics.yaml`` found by
-    ``acme_msgs_py.config_files.find_config``); FileNotFoundError or ValueError naming the file."""
+    ``acme_common.config_files.find_config``); FileNotFoundError or ValueError naming the file."""
     import yaml
 
     if path is None:
-        from acme_msgs_py.config_files import find_config
+        from acme_common.config_files import find_config
         path = find_config('kinematics.yaml')
     path = pathlib.Path(path)
     try:

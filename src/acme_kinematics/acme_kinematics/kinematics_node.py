@@ -1,9 +1,9 @@
 """ROS node `kinematics`: FPK, IPK and batch IPK of ACME as services.
 
 Services (relative to the node's namespace):
-  kinematics/fpk       acme_msgs_py/ForwardKinematics
-  kinematics/ipk       acme_msgs_py/InverseKinematics
-  kinematics/ipk_batch acme_msgs_py/BatchInverseKinematics
+  kinematics/fpk       acme_msgs/ForwardKinematics
+  kinematics/ipk       acme_msgs/InverseKinematics
+  kinematics/ipk_batch acme_msgs/BatchInverseKinematics
 Parameters: ``kinematic_model`` (``thesis_table_4_1`` or ``gimbal``), ``limits.*`` (JointLimits
 fields) and ``geometry.*`` (Geometry lengths), normally from config/kinematics.yaml with
 ``--ros-args --params-file``. An out-of-range value is refused, at start and at run time, naming
@@ -17,11 +17,11 @@ from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 
 import acme_kinematics as ak
-from acme_msgs_py.conversions import (joint_state_to_vector, joint_vector_to_state, matrix_to_pose,
+from acme_common.conversions import (joint_state_to_vector, joint_vector_to_state, matrix_to_pose,
                                       pose_to_matrix, poses_to_matrices)
-from acme_msgs_py.graph import run_node
-from acme_msgs_py.msg import Reachability
-from acme_msgs_py.srv import BatchInverseKinematics, ForwardKinematics, InverseKinematics
+from acme_common.graph import run_node
+from acme_msgs.msg import Reachability
+from acme_msgs.srv import BatchInverseKinematics, ForwardKinematics, InverseKinematics
 
 _GROUPS = {'limits': ak.JointLimits, 'geometry': ak.Geometry}
 

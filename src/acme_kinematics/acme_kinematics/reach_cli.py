@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .geometry import KINEMATIC_MODELS, Geometry, JointLimits
 from .surface import point_normal_reachability

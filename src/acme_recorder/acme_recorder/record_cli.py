@@ -14,7 +14,7 @@ import sys
 import threading
 import time
 
-from acme_msgs_py.cli import exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['main']
 EXIT_CODES = {0: 'recorded and closed (also after Ctrl-C)', 2: 'bad arguments or parameters'}
@@ -45,7 +45,7 @@ def main(argv=None):
     from rclpy.executors import MultiThreadedExecutor
     from rclpy.parameter import Parameter
 
-    from acme_msgs_py.graph import graph_ros_args
+    from acme_common.graph import graph_ros_args
 
     from .recorder_node import Recorder
 

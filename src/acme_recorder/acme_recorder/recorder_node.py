@@ -32,13 +32,13 @@ __all__ = ['Recorder', 'RECORDED_TOPICS', 'message_class', 'JOURNAL_TOPIC', 'jou
 RECORDED_TOPICS = (
     ('joint_states', 'sensor_msgs/msg/JointState', False),
     ('motor_states', 'sensor_msgs/msg/JointState', False),
-    ('clamp_force', 'acme_msgs_py/msg/ClampForce', False),
-    ('vacuum', 'acme_msgs_py/msg/VacuumState', False),
-    ('tool_state', 'acme_msgs_py/msg/ToolState', False),
+    ('clamp_force', 'acme_msgs/msg/ClampForce', False),
+    ('vacuum', 'acme_msgs/msg/VacuumState', False),
+    ('tool_state', 'acme_msgs/msg/ToolState', False),
     ('tcp_pose', 'geometry_msgs/msg/PoseStamped', False),
-    ('cell_handshake', 'acme_msgs_py/msg/CellHandshake', True),
-    ('avc/telemetry', 'acme_msgs_py/msg/AvcTelemetry', False),
-    ('drill_sequence/_action/feedback', 'acme_msgs_py/action/DrillSequence_FeedbackMessage', False),
+    ('cell_handshake', 'acme_msgs/msg/CellHandshake', True),
+    ('avc/telemetry', 'acme_msgs/msg/AvcTelemetry', False),
+    ('drill_sequence/_action/feedback', 'acme_msgs/action/DrillSequence_FeedbackMessage', False),
     ('drill_sequence/_action/status', 'action_msgs/msg/GoalStatusArray', True),
     ('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', False),
     ('/tf', 'tf2_msgs/msg/TFMessage', False),
@@ -85,7 +85,7 @@ class Recorder(Node):
                                                       raw=True).topic_name
         self._status_class = message_class('action_msgs/msg/GoalStatusArray')
         self._status_topic = self.resolve_topic_name('drill_sequence/_action/status')
-        self._handshake_class = message_class('acme_msgs_py/msg/CellHandshake')
+        self._handshake_class = message_class('acme_msgs/msg/CellHandshake')
         self._handshake_topic = self.resolve_topic_name('cell_handshake')
         self._journal_topic = self.resolve_topic_name(JOURNAL_TOPIC)
         self._string_class = message_class('std_msgs/msg/String')

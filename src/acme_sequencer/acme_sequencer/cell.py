@@ -34,7 +34,7 @@ import time
 from pathlib import Path
 
 import acme_kinematics as ak
-from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['main', 'GraphProcesses', 'CellSimulator', 'NodeDiedError', 'CELL_EXIT_CODES']
 
@@ -74,7 +74,7 @@ class _Terminated(Exception):
 
 
 def _config(name):
-    from acme_msgs_py.config_files import find_config
+    from acme_common.config_files import find_config
     try:
         return str(find_config(name))
     except FileNotFoundError:
@@ -228,7 +228,7 @@ class CellSimulator:
     def __init__(self, client, release=True, log=print):
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-        from acme_msgs_py.msg import CellHandshake
+        from acme_msgs.msg import CellHandshake
 
         self._client = client
         self._release = release
@@ -240,7 +240,7 @@ class CellSimulator:
         client.node.create_subscription(CellHandshake, 'cell_handshake', self._on_handshake, latched)
 
     def _on_handshake(self, msg):
-        from acme_msgs_py.msg import CellHandshake
+        from acme_msgs.msg import CellHandshake
 
         name = self._names.get(msg.state, str(msg.state))
         self.states.append(name)

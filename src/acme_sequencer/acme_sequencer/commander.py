@@ -63,7 +63,7 @@ class AcmeCommander:
     node_name : str
     context : rclpy.Context, optional
         rclpy must be initialised in it (default: the global context).
-    handshake_callback : callable(acme_msgs_py.msg.CellHandshake), optional
+    handshake_callback : callable(acme_msgs.msg.CellHandshake), optional
         Called on every cell handshake message (from the commander's spin thread).
     lost_after_s : float
         A job counts as :attr:`TaskResult.LOST` once the action server has been gone this long (wall s).
@@ -79,9 +79,9 @@ class AcmeCommander:
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
         from std_srvs.srv import Trigger
 
-        from acme_msgs_py.action import DrillSequence
-        from acme_msgs_py.graph import graph_ros_args
-        from acme_msgs_py.msg import CellHandshake
+        from acme_msgs.action import DrillSequence
+        from acme_common.graph import graph_ros_args
+        from acme_msgs.msg import CellHandshake
 
         from .action_client import LockedActionClient
 
@@ -153,7 +153,7 @@ class AcmeCommander:
             Any other field of the ``DrillSequence`` goal (``retract``, ``program``, ``program_hash``,
             ``panel_id``, ``operator_name``, ``allow_large``); an unknown name raises TypeError.
         """
-        from acme_msgs_py.action import DrillSequence
+        from acme_msgs.action import DrillSequence
 
         from .poses import hole_message
         from .validation import MachineLimits
@@ -257,7 +257,7 @@ class AcmeCommander:
 
     # -- the cell ---------------------------------------------------------------------------
     def get_handshake(self):
-        """The latest ``acme_msgs_py/CellHandshake`` (latched: the current one even if sent earlier), or None."""
+        """The latest ``acme_msgs/CellHandshake`` (latched: the current one even if sent earlier), or None."""
         return self._handshake
 
     def confirm_placement(self, timeout_s=5.0):

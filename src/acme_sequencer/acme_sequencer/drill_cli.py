@@ -38,7 +38,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import acme_kinematics as ak
-from acme_msgs_py.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .cad import load_cad_holes, load_placement
 from .journal import RESOLUTIONS, HoleJournal, JournalError, job_id_from_text
@@ -193,7 +193,7 @@ class DrillClient:
     def __init__(self, namespace='/acme', node_name=None, context=None, geometry=None):
         from rclpy.qos import qos_profile_sensor_data
 
-        from acme_msgs_py.msg import ClampForce
+        from acme_msgs.msg import ClampForce
 
         from .commander import AcmeCommander
 
@@ -420,7 +420,7 @@ def _settings(path):
     if path is not None:
         return load_settings(path)
     try:
-        from acme_msgs_py.config_files import find_config
+        from acme_common.config_files import find_config
         return load_settings(find_config('sequencer.yaml'))
     except FileNotFoundError:
         return SequencerSettings()

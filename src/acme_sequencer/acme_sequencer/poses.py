@@ -78,9 +78,9 @@ class HolePose:
 
 
 def hole_message(hole, geometry):
-    """The ``acme_msgs_py/Hole`` of a HolePose, its pose through the kinematic model ``geometry``."""
-    from acme_msgs_py.conversions import matrix_to_pose
-    from acme_msgs_py.msg import Hole
+    """The ``acme_msgs/Hole`` of a HolePose, its pose through the kinematic model ``geometry``."""
+    from acme_common.conversions import matrix_to_pose
+    from acme_msgs.msg import Hole
 
     message = Hole(id=hole.hole_id, pose=matrix_to_pose(hole.transform(geometry)), source=hole.source)
     if hole.normal is not None:

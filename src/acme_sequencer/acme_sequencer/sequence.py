@@ -71,7 +71,7 @@ class Event(Enum):
 
 
 class Outcome(Enum):
-    """A hole's outcome; values equal the ``acme_msgs_py/HoleResult`` constants."""
+    """A hole's outcome; values equal the ``acme_msgs/HoleResult`` constants."""
 
     DRILLED = 0
     FAILED = 1

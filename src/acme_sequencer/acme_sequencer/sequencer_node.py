@@ -1,10 +1,10 @@
 """ROS node `sequencer`: the DrillSequence action server, driving :class:`TaskSequence` on the bridge.
 
 Interfaces (relative to the graph's namespace, default ``/acme``):
-  action  drill_sequence     acme_msgs_py/DrillSequence   one goal at a time; a second is rejected (and logged)
+  action  drill_sequence     acme_msgs/DrillSequence   one goal at a time; a second is rejected (and logged)
   service confirm_placement  std_srvs/Trigger             the operator / cell confirms ACME is placed
   service release            std_srvs/Trigger             vacuum off after a job: the cobot may lift ACME
-  topic   cell_handshake     acme_msgs_py/CellHandshake   transient-local; READY_FOR_PLACEMENT, ATTACHED,
+  topic   cell_handshake     acme_msgs/CellHandshake   transient-local; READY_FOR_PLACEMENT, ATTACHED,
                                                           DRILLING, DONE, RELEASED, FAULT
 Uses: kinematics/ipk_batch; the bridge's move_to, vacuum, drill, home and its state topics; jobs are
 planned with the speed limits of the bridge's latched machine_state (the ``speeds.*`` parameters until
@@ -33,13 +33,13 @@ from std_srvs.srv import SetBool, Trigger
 from unique_identifier_msgs.msg import UUID
 
 import acme_kinematics as ak
-from acme_msgs_py.action import Drill, DrillSequence, MoveTo
-from acme_msgs_py.conversions import joint_state_to_vector
-from acme_msgs_py.graph import run_node
-from acme_msgs_py.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
-from acme_msgs_py.msg import (AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, MachineState,
+from acme_msgs.action import Drill, DrillSequence, MoveTo
+from acme_common.conversions import joint_state_to_vector
+from acme_common.graph import run_node
+from acme_common.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
+from acme_msgs.msg import (AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, MachineState,
                               ToolState, VacuumState)
-from acme_msgs_py.srv import BatchInverseKinematics
+from acme_msgs.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
 from .journal import HoleJournal

@@ -99,7 +99,7 @@ class MachineLimits:
         """From config/kinematics.yaml and config/bridge.yaml (found by ``find_config``), defaults where absent."""
         import yaml
 
-        from acme_msgs_py.config_files import find_config
+        from acme_common.config_files import find_config
 
         def section(name, node):
             try:

@@ -23,7 +23,7 @@ import threading
 import time
 from pathlib import Path
 
-from acme_msgs_py.cli import exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['main', 'UrClient', 'run_cell']
 EXIT_CODES = {0: 'both panels drilled', 1: 'a panel failed (fault or hole)', 2: 'bad input',
@@ -120,7 +120,7 @@ def run_cell(acme, ur, panels, job_prefix, inject_fault=None, log=print):
     ``inject_fault(panel_index, feedback)`` may inject a fault (called on every feedback).
     Returns the list of (panel index, TaskResult, DrillSequence.Result).
     """
-    from acme_msgs_py.msg import CellHandshake
+    from acme_msgs.msg import CellHandshake
     from acme_sequencer.commander import TaskResult
 
     outcomes = []
@@ -229,7 +229,7 @@ def main(argv=None):
 
 def _inject_seal_loss(node):
     """The fault of the second panel: suction cup 2 loses its seal (the sim bridge's inject_fault)."""
-    from acme_msgs_py.srv import InjectFault
+    from acme_msgs.srv import InjectFault
     client = node.create_client(InjectFault, 'inject_fault')
     if client.wait_for_service(timeout_sec=5.0):
         client.call_async(InjectFault.Request(fault='seal_loss', target='cup_2'))

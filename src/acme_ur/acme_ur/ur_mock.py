@@ -22,7 +22,7 @@ import sys
 import threading
 import time
 
-from acme_msgs_py.cli import exits_quietly_on_closed_pipe, program_parser
+from acme_common.cli import exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['UrRobot', 'UrMock', 'DEFAULT_PROGRAMS', 'main']
 

@@ -145,7 +145,7 @@ class ServoJoint:
     Attributes
     ----------
     joint_name : str
-        One of `acme_msgs_py.joints.JOINT_NAMES`.
+        One of `acme_common.joints.JOINT_NAMES`.
     servo_id : int
         Dynamixel ID, 0..252.
     scale : float

@@ -46,7 +46,7 @@ from .panel import Contact, nose_contact
 
 __all__ = ['SimMachine', 'SERVO_JOINT_NAMES', 'DEFAULT_FAULT_MAGNITUDES']
 
-# Joint names of the servo joints q[1:], for fault targets (same as acme_msgs_py.joints.JOINT_NAMES[1:]).
+# Joint names of the servo joints q[1:], for fault targets (same as acme_common.joints.JOINT_NAMES[1:]).
 SERVO_JOINT_NAMES = ('acme_corexy_a', 'acme_corexy_b', 'acme_tilt_b', 'acme_tilt_a')
 DEFAULT_FAULT_MAGNITUDES = {
     FaultKind.VACUUM_LEAK: 150_000.0,     # Pa/s: holds ~20 kPa, far below any attach threshold

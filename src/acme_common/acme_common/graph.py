@@ -89,7 +89,7 @@ def run_node(make_node, args=None, num_threads=2, on_start=None, on_exit=None):
 def _answer_help_and_version(make_node, argv):
     """``--help`` and ``--version`` of a node's program, answered before ROS starts (they exit)."""
     module = sys.modules.get(getattr(make_node, '__module__', ''), None)
-    package = module.__name__.split('.')[0] if module else 'acme_msgs_py'
+    package = module.__name__.split('.')[0] if module else 'acme_common'
     description = ((module.__doc__ or '') if module else '').strip().split('\n\n')[0]
     parser = program_parser(os.path.basename(argv[0]) if argv else package, package, description,
                             NODE_EXIT_CODES, epilog=_ROS_ARGUMENTS_HELP)

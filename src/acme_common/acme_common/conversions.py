@@ -1,7 +1,7 @@
 """Conversions between numpy arrays in SI units and the ROS messages of the ACME graph.
 
 Homogeneous 4x4 matrices <-> geometry_msgs/Pose (unit quaternion, x y z w), joint vectors in the
-thesis order <-> sensor_msgs/JointState named with :data:`acme_msgs_py.joints.JOINT_NAMES`.
+thesis order <-> sensor_msgs/JointState named with :data:`acme_common.joints.JOINT_NAMES`.
 """
 import math
 

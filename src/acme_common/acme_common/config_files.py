@@ -1,6 +1,6 @@
 """Find the project's YAML configuration files (config/ of the repository, one file per concern).
 
-The interface package installs a copy of config/ into ``share/acme_msgs_py/config`` (colcon or
+acme_common installs a copy of config/ into ``share/acme_common/config`` (colcon or
 ``make``), so installed programs find their defaults without a checkout. Search order:
 ``$ACME_CONFIG_DIR``, ``./config`` (a checkout's root, so edits there count at once), the
 installed share directory (through the ament index on a ROS install, else this interpreter's
@@ -16,7 +16,7 @@ __all__ = ['find_config']
 def _installed_config_dir():
     prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p] + [sys.prefix]
     for prefix in prefixes:
-        candidate = pathlib.Path(prefix, 'share', 'acme_msgs_py', 'config')
+        candidate = pathlib.Path(prefix, 'share', 'acme_common', 'config')
         if candidate.is_dir():
             return candidate
     return None

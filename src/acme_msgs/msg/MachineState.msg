@@ -17,7 +17,7 @@ string mode_name                # the mode in words: unreferenced, referencing, 
 
 bool active                     # lifecycle state active: commands accepted
 bool referenced                 # every joint knows its position
-string[] joint_names            # acme_msgs_py.joints.JOINT_NAMES, the order of the arrays below
+string[] joint_names            # acme_common.joints.JOINT_NAMES, the order of the arrays below
 bool[] joint_referenced         # per joint
 float64[] max_velocity          # m/s (d1, corexy belts), rad/s (tilts): the speed limits the bridge enforces
 float64[] max_acceleration      # m/s^2, rad/s^2: the drives' acceleration limits (what a plan may assume)

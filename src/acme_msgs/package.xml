@@ -1,14 +1,13 @@
 <?xml version="1.0"?>
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
-  <name>acme_msgs_py</name>
+  <name>acme_msgs</name>
   <version>0.1.0</version>
-  <description>ROS interfaces of ACME (messages, services, actions) and their Python helpers.</description>
+  <description>ROS interfaces of ACME: messages, services and actions (interfaces only; the Python helpers are acme_common).</description>
   <maintainer email="maintainers@acme-cell.example.org">ACME cell maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>
-  <buildtool_depend>ament_cmake_python</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
   <depend>builtin_interfaces</depend>
@@ -16,9 +15,6 @@
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <exec_depend>rosidl_default_runtime</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-
-  <test_depend>python3-pytest</test_depend>
 
   <member_of_group>rosidl_interface_packages</member_of_group>
 
