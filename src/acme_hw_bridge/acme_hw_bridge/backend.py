@@ -105,6 +105,12 @@ class FaultKind(enum.Enum):
     SERVO_OVERLOAD = 'servo_overload'    # target joint name: overload error, torque off
     Z_OUT_OF_SYNC = 'z_out_of_sync'      # target cup's actuator lags; magnitude: offset, m
     COMM_LOSS = 'comm_loss'              # every device stops answering
+    AIR_LOW = 'air_low'                  # magnitude: the supply air pressure, Pa gauge
+    ESTOP = 'estop'                      # the emergency-stop input pressed (clear releases it)
+    COBOT_STOP = 'cobot_stop'            # the cobot-safety input active (clear releases it)
+    LOAD_CELL_SILENT = 'load_cell_silent'   # the HX711 stops converting (no new samples reach the board)
+    BOARD_REBOOT = 'board_reboot'        # the I/O board resets (power-on state, link re-handshake)
+    VACUUM_MARGINAL = 'vacuum_marginal'  # target cup held at magnitude Pa of vacuum
     CLEAR = 'clear'                      # remove every injected fault
 
 
@@ -232,6 +238,14 @@ class ToolSample:
     normality_error_rad : float
         Angle between the tool axis and the panel's normal under the nose, rad; NaN where the
         backend cannot know it (the real machine has no sensor for it; the sim knows its panel).
+    valve_open : bool
+        The drill valve as the I/O board reports it (measured, not commanded): the drill runs only
+        while this is True, and a hole's on-time is counted from it.
+    inhibit : int
+        Why the board keeps (or put) the valve closed: ``ToolState.INHIBIT_*``, the board's own codes
+        (``io_board_firmware.INHIBIT_*``); 0 = none.
+    air_pressure_pa : float
+        Supply air, Pa gauge, as the board measures it; NaN where not measured.
     """
 
     drill_on: bool
@@ -240,6 +254,9 @@ class ToolSample:
     stamp_s: float
     stale: bool = False
     normality_error_rad: float = math.nan
+    valve_open: bool = False
+    inhibit: int = 1
+    air_pressure_pa: float = math.nan
 
 
 @dataclass(frozen=True)
