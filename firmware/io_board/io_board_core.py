@@ -12,16 +12,24 @@ What the board guarantees without the host (PROTOCOL.md, section 2):
 - a watchdog fed only by the host's interlock loop: every ``SetOutputs`` carries that loop's
   counter; when no ``SetOutputs`` arrives, or the counter stops advancing, for the watchdog
   timeout, the board closes the drill valve and retracts Z (fault ``WATCHDOG``);
+- floors of its own that a command can only raise (a commanded 0 gets the floor): clamp force to
+  open the drill valve and to hold it open (``CLAMP_FLOOR_N``), every cup's vacuum
+  (``VACUUM_FLOOR_PA``), the air pressure (``AIR_FLOOR_PA``); and a longest on-time a command
+  can only shorten (``MAX_ON_TIME_MS``);
 - the drill valve opens only while the board itself sees the clamp force at or above the
   command's minimum, every cup at or above the command's vacuum minimum, the air pressure at or
-  above its minimum, Z standing still, and no latched fault; it closes after the on-time limit
-  carried with the command (``DRILL_TIMEOUT``), when the clamp force falls below the hold
-  minimum (``CLAMP_LOST``) or the air pressure below its minimum (``AIR_PRESSURE``);
+  above its minimum, Z standing still, and no latched fault; while it is open all three are
+  checked again at every tick: it closes after the on-time limit (``DRILL_TIMEOUT``), when the
+  clamp force falls below the hold minimum (``CLAMP_LOST``), a cup's vacuum below its minimum
+  (``VACUUM_LOST``) or the air pressure below its minimum (``AIR_PRESSURE``), and says why in the
+  drill inhibit;
 - emergency stop and cobot safety inputs (through a safety relay): drill closed, Z stopped where
   it is, latched until the input is released and the host clears it;
 - a guarded press (guard force > 0) stops at the first load-cell sample at or above the force;
   with a peak force, the speed towards the panel is limited at every sample so that the force at
   the next sample plus the braking after it stays at or below the peak (``press_speed_limit``);
+  a sample overdue by one HX711 period plus a margin stops a guarded descent until the next one
+  (a silent HX711 must not leave Z pressing on at its last speed);
 - every active fault reported in a bitmask; latched faults keep the drill closed and Z retracted
   (or stopped, for the safety inputs) until ``clear faults`` finds their cause gone.
 
@@ -71,15 +79,19 @@ F_COBOT_STOP = 0x0020      # cobot safety input (UR safety output through the sa
 F_AIR_PRESSURE = 0x0040    # air pressure fell below its minimum while drilling
 F_DRILL_TIMEOUT = 0x0080   # drill on longer than the command's on-time limit
 F_CLAMP_LOST = 0x0100      # clamp force fell below the hold minimum while drilling
+F_VACUUM_LOST = 0x0200     # a cup's vacuum fell below its minimum while drilling
 FAULT_NAMES = ((F_WATCHDOG, 'watchdog'), (F_Z_SYNC, 'z_sync'), (F_LOAD_CELL, 'load_cell'),
                (F_Z_OVERLOAD, 'z_overload'), (F_ESTOP, 'estop'), (F_COBOT_STOP, 'cobot_stop'),
                (F_AIR_PRESSURE, 'air_pressure'), (F_DRILL_TIMEOUT, 'drill_timeout'),
-               (F_CLAMP_LOST, 'clamp_lost'))
+               (F_CLAMP_LOST, 'clamp_lost'), (F_VACUUM_LOST, 'vacuum_lost'))
 _STOP_FAULTS = F_ESTOP | F_COBOT_STOP     # Z stops where it is; every other fault retracts it
 
-# Why a commanded drill stays closed (Status.drill_inhibit).
+# Why a commanded drill stays closed, or why it closed (Status.drill_inhibit; = ToolState.INHIBIT_*).
 INHIBIT_NONE, INHIBIT_NOT_COMMANDED, INHIBIT_FAULT, INHIBIT_CLAMP = 0, 1, 2, 3
-INHIBIT_VACUUM, INHIBIT_AIR, INHIBIT_Z_MOVING = 4, 5, 6
+INHIBIT_VACUUM, INHIBIT_AIR, INHIBIT_Z_MOVING, INHIBIT_STOP_INPUT, INHIBIT_ON_TIME = 4, 5, 6, 7, 8
+# A latched fault that closed the valve is reported as its own reason (first match wins).
+_FAULT_INHIBITS = ((F_ESTOP | F_COBOT_STOP, INHIBIT_STOP_INPUT), (F_DRILL_TIMEOUT, INHIBIT_ON_TIME),
+                   (F_AIR_PRESSURE, INHIBIT_AIR), (F_CLAMP_LOST, INHIBIT_CLAMP), (F_VACUUM_LOST, INHIBIT_VACUUM))
 
 # Nack reasons.
 NACK_UNKNOWN_TYPE, NACK_BAD_LENGTH, NACK_BAD_VALUE, NACK_BAD_VERSION, NACK_NOT_CONFIGURED = 1, 2, 3, 4, 5
@@ -87,10 +99,27 @@ NACK_UNKNOWN_TYPE, NACK_BAD_LENGTH, NACK_BAD_VALUE, NACK_BAD_VERSION, NACK_NOT_C
 # Reset causes (ConfigAck).
 RESET_POWER_ON, RESET_WATCHDOG, RESET_SOFT = 0, 1, 2
 
+# The board's floors (PROTOCOL.md 2): a command can raise a minimum, never lower it.
+# Clamp: the passive normalisation of the head needs F >= m g d_com / d_nose = 565.77 N (thesis 3.3);
+# below it the nose does not sit normal to the skin, whatever the host thinks. The 700 N of
+# Table 3-2 is the process target the host presses to (the sequencer stops at 770 N), not a floor.
+CLAMP_FLOOR_N = 566.0
+# Vacuum per cup: the 1000 N optimal clamp (Table 3-4: no suction cup detachment) plus ACME's
+# 18 kg, shared by four of the smallest (100 mm) cups: (1000 + 176.6) N / (4 pi 0.05^2 m^2) = 37.5 kPa.
+VACUUM_FLOOR_PA = 40e3
+# Air: the drill and the Venturi need at least 90 psi (Table 3-4).
+AIR_FLOOR_PA = 620e3
+# On-time: twice the longest measured drilling (4.4.2: the bit through by about 16 s), = the
+# bridge's default drill_max_on_s; a command can only shorten it.
+MAX_ON_TIME_MS = 30000
 Z_SYNC_TOLERANCE_M = 0.002
 _LOAD_CELL_DEAD_PERIODS = 4     # HX711 silent this many periods = not converting
 _HX711_SETTLING_MS = 400        # HX711 output settling time after a rate change (datasheet, 10 Hz)
 _REACTION_S = 0.002             # data-ready to Z stopped: the main loop's poll (1 ms) and the relays' switching
+# A sample later than one period plus this is overdue (the HX711's oscillator spread, the main
+# loop's poll; the sim's 2.5 ms step): a guarded descent stops until the next one.
+_SAMPLE_MARGIN_MS = 5
+_SAMPLE_MARGIN_FRACTION = 0.05
 _Z_MOVING_M = 5e-6
 
 
@@ -259,7 +288,8 @@ class IoBoard:
             return self._nack(seq, NACK_BAD_VERSION, CONFIGURE)
         if rate not in HX711_RATES_HZ or watchdog_ms == 0:
             return self._nack(seq, NACK_BAD_VALUE, CONFIGURE)
-        self.hx711_rate_hz, self.watchdog_ms, self.air_min_pa = rate, watchdog_ms, air_min_kpa * 1e3
+        self.hx711_rate_hz, self.watchdog_ms = rate, watchdog_ms
+        self.air_min_pa = max(air_min_kpa * 1e3, AIR_FLOOR_PA)
         self.hw.set_load_cell_rate(rate)
         self.configured = True
         self._heartbeat_ms = now_ms
@@ -279,8 +309,10 @@ class IoBoard:
         self._command = {'target_m': target_um * 1e-6, 'speed_m_s': speed_um_s * 1e-6, 'guard_n': float(guard_n),
                          'peak_n': float(peak_n) if stiffness_kn_m else 0.0,
                          'stiffness_n_per_m': stiffness_kn_m * 1e3, 'drill': bool(flags & OUT_DRILL),
-                         'drill_max_ms': drill_max_10ms * 10, 'clamp_min_n': float(clamp_min_n),
-                         'clamp_hold_n': float(clamp_hold_n), 'vacuum_min_pa': vacuum_min_10pa * 10.0}
+                         'drill_max_ms': min(drill_max_10ms * 10, MAX_ON_TIME_MS),
+                         'clamp_min_n': max(float(clamp_min_n), CLAMP_FLOOR_N),
+                         'clamp_hold_n': max(float(clamp_hold_n), CLAMP_FLOOR_N),
+                         'vacuum_min_pa': max(vacuum_min_10pa * 10.0, VACUUM_FLOOR_PA)}
         key = (target_um, guard_n)
         if key != self._z_key:        # a new move; the same one repeated keeps a guard stop
             self._z_key = key
@@ -325,6 +357,8 @@ class IoBoard:
         force = self.hw.read_load_cell()
         if force is not None:
             self._take_sample(force, now_ms)
+        elif now_ms - self._last_sample_ms > self._sample_overdue_ms() and self._guarded_descent():
+            self._z_speed_now = 0.0            # hold until a sample bounds the speed again
         if self.hw.read_estop():
             self.faults |= F_ESTOP
         if self.hw.read_cobot_stop():
@@ -355,14 +389,20 @@ class IoBoard:
         if command is None or self.faults or command['guard_n'] <= 0.0 or self.guard_stopped:
             return
         speed = min(command['speed_m_s'], self.hw.z_max_speed_m_s)
-        descending = command['target_m'] < self._d1() - _Z_MOVING_M
+        descending = self._guarded_descent()
         if descending and force_n >= command['guard_n']:
             self.guard_stopped = True          # stop on this sample and hold
         elif descending and command['peak_n'] > 0.0:
-            speed = press_speed_limit(force_n, command['peak_n'], 1.0 / self.hx711_rate_hz + _REACTION_S,
-                                      command['stiffness_n_per_m'],
+            # Until the next sample, or the overdue stop when it does not come.
+            until_next_s = self._sample_overdue_ms() / 1000.0 + _REACTION_S
+            speed = press_speed_limit(force_n, command['peak_n'], until_next_s, command['stiffness_n_per_m'],
                                       self._z_speed_now, self.hw.z_accel_m_s2, speed)
         self._z_speed_now = speed
+
+    def _guarded_descent(self):
+        command = self._command
+        return (command is not None and command['guard_n'] > 0.0 and not self.guard_stopped
+                and command['target_m'] < self._d1() - _Z_MOVING_M)
 
     def _drive_drill(self, now_ms):
         command = self._command
@@ -371,6 +411,8 @@ class IoBoard:
             force = self._samples[0][0]
             if force < command['clamp_hold_n']:
                 self.faults |= F_CLAMP_LOST
+            elif any(v < command['vacuum_min_pa'] for v in self.hw.read_vacuum_pa()):
+                self.faults |= F_VACUUM_LOST
             elif self.hw.read_air_pressure_pa() < self.air_min_pa:
                 self.faults |= F_AIR_PRESSURE
             elif now_ms - self._drill_on_since_ms > command['drill_max_ms']:
@@ -395,7 +437,12 @@ class IoBoard:
     def _drill_inhibit(self, command):
         if command is None or not command['drill'] or command['drill_max_ms'] == 0:
             return INHIBIT_NOT_COMMANDED
-        if self.faults or not self.configured:
+        if not self.configured:
+            return INHIBIT_FAULT
+        if self.faults:
+            for bits, inhibit in _FAULT_INHIBITS:
+                if self.faults & bits:
+                    return inhibit
             return INHIBIT_FAULT
         return INHIBIT_NONE
 
@@ -425,6 +472,10 @@ class IoBoard:
 
     def _dead_load_cell_ms(self):
         return _LOAD_CELL_DEAD_PERIODS * 1000 // self.hx711_rate_hz
+
+    def _sample_overdue_ms(self):
+        period_ms = 1000.0 / self.hx711_rate_hz
+        return period_ms * (1.0 + _SAMPLE_MARGIN_FRACTION) + _SAMPLE_MARGIN_MS
 
 
 def _clamp(value, low, high):

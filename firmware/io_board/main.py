@@ -13,7 +13,13 @@ bridge); this file only reads and drives the pins (README.md: wiring and flashin
 - emergency stop GP6 and cobot safety GP7, each from a normally-closed contact of the safety
   relay (open circuit, a cut wire included, reads as stop);
 - the RP2040's own watchdog (100 ms): a hung firmware resets the board, which starts with
-  every output off and reports the reset cause to the host.
+  every output off and reports the reset cause to the host;
+- any exception (an I2C ``OSError`` from a loose sensor cable, a bug): every output off at once
+  (drill and vacuum valves closed, Z relays and their enable off), the error kept in the file
+  ``last_error``, then ``machine.reset()``; the board comes back in its power-on state.
+
+``main()`` runs when the board boots this file as ``__main__``; the tests import it as a module
+and run ``main()`` on MicroPython with a stand-in ``machine`` (tests/firmware/).
 """
 import select
 import sys
@@ -30,6 +36,8 @@ _Z_STROKE_M = 0.076
 _POSITION_DEADBAND_M = 20e-6
 _ADS1115_CONFIG = 0x01
 _ADS1115_CONVERSION = 0x00
+# Every output: Z extend/retract per actuator (GP10..GP17), Z enable PWM (GP18), drill (GP20), vacuum (GP21).
+_OUTPUT_PINS = (20, 21, 18) + tuple(range(10, 18))
 
 
 class _Ads1115:
@@ -163,12 +171,39 @@ def _boot_count():
             count = int(stored.read()) + 1
     except (OSError, ValueError):
         count = 1
-    with open('boot_count', 'w') as stored:
-        stored.write(str(count))
+    try:
+        with open('boot_count', 'w') as stored:
+            stored.write(str(count))
+    except OSError:                  # a full or worn flash: the board runs, its count is not kept
+        pass
     return count
 
 
+def outputs_off():
+    """Every output pin low: drill and vacuum valves closed, Z relays off, Z enable off.
+
+    Pin by pin, each on its own, so that one that fails does not keep the others on; it does not
+    rely on ``PicoHardware`` (whose construction may be what failed).
+    """
+    pin = machine.Pin
+    for number in _OUTPUT_PINS:
+        try:
+            pin(number, pin.OUT, value=0)
+        except Exception:          # noqa: the next pin must still go off
+            pass
+
+
 def main():
+    """Run the board; on any exception every output off first, then reset."""
+    try:
+        _serve()
+    except BaseException as error:     # noqa: whatever it is, the outputs go off and the board resets
+        outputs_off()
+        _keep_error(error)
+        machine.reset()
+
+
+def _serve():
     cause = machine.reset_cause()
     reset_cause = {machine.PWRON_RESET: io_board_core.RESET_POWER_ON,
                    machine.WDT_RESET: io_board_core.RESET_WATCHDOG}.get(cause, io_board_core.RESET_SOFT)
@@ -192,4 +227,14 @@ def main():
         watchdog.feed()
 
 
-main()
+def _keep_error(error):
+    """The exception into flash (``last_error``), for whoever looks at the board next; best effort."""
+    try:
+        with open('last_error', 'w') as stored:
+            sys.print_exception(error, stored)
+    except Exception:              # noqa: a full or broken flash must not stop the reset
+        pass
+
+
+if __name__ == '__main__':
+    main()

@@ -64,6 +64,7 @@ class BoardFault(enum.IntFlag):
     AIR_PRESSURE = fw.F_AIR_PRESSURE    # air pressure below its minimum while drilling
     DRILL_TIMEOUT = fw.F_DRILL_TIMEOUT  # drill on longer than the command's on-time limit
     CLAMP_LOST = fw.F_CLAMP_LOST        # clamp force below the hold minimum while drilling
+    VACUUM_LOST = fw.F_VACUUM_LOST      # a cup's vacuum below its minimum while drilling
 
 
 class DrillInhibit(enum.IntEnum):
@@ -76,6 +77,8 @@ class DrillInhibit(enum.IntEnum):
     VACUUM = fw.INHIBIT_VACUUM
     AIR = fw.INHIBIT_AIR
     Z_MOVING = fw.INHIBIT_Z_MOVING
+    STOP_INPUT = fw.INHIBIT_STOP_INPUT  # emergency-stop or cobot-stop input
+    ON_TIME = fw.INHIBIT_ON_TIME        # the on-time limit was reached
 
 
 class NackReason(enum.IntEnum):
