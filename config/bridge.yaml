@@ -68,5 +68,6 @@
       drill_thrust_n: 150.0
       spindle_frequency_hz: 70.18
       spindle_force_amplitude_n: 20.0
+      supply_air_pa: 700000.0     # shop air at the machine; the board keeps the drill closed below 620 kPa
       # Faults from configuration: "<kind> [target=..] [magnitude=..] [at_s=..]", e.g.
       # faults: ["seal_loss target=cup_3 at_s=20.0", "load_cell_noisy magnitude=150 at_s=40"]

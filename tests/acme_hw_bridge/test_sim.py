@@ -26,6 +26,18 @@ def goal(d1=HOME[0], la=HOME[1], lb=HOME[2], tb=0.0, ta=0.0, speeds=FAST, stop_a
     return JointGoal((d1, la, lb, tb, ta), speeds, stop_at)
 
 
+def press_and_attach(machine, force_n=700.0):
+    """Vacuum on, the nose pressed to ``force_n`` (panel at d1 0.07 m): what the board needs to drill."""
+    machine.set_vacuum(True)
+    machine.command_joints(goal(d1=0.06, stop_at=force_n))
+    for _ in range(int(round(3.0 / DT))):
+        machine.step(DT)
+        state = machine.read_state()
+        if state.z_actuators.guard_stopped and min(state.vacuum.vacuum_pa) > DRILL_LIMITS.min_vacuum_pa:
+            return state
+    raise AssertionError(f'no press to {force_n} N with the cups attached: {machine.read_state()}')
+
+
 def peak_speeds(machine, seconds):
     peaks = np.zeros(5)
     for _ in range(int(round(seconds / DT))):
@@ -121,13 +133,15 @@ def test_load_cell_samples_at_the_hx711_rate_with_its_noise(rate_hz):
         assert np.std([s.force_n for s in samples]) == pytest.approx(2.0, rel=0.3)
 
 
-def test_drilling_adds_thrust_and_the_spindle_tone(machine):
-    machine = SimMachine(SimConfig(load_cell_noise_n=0.0, spindle_force_amplitude_n=20.0, drill_thrust_n=150.0))
+def test_drilling_adds_thrust_and_the_spindle_tone():
+    machine = SimMachine(SimConfig(load_cell_noise_n=0.0, spindle_force_amplitude_n=20.0, drill_thrust_n=150.0,
+                                   panel_contact_d1_m=0.07))
+    clamp_n = press_and_attach(machine).load_cell.force_n
     machine.set_drill(True, DRILL_LIMITS)
     run(machine, 0.5)
     machine.drain_force_samples()
     run(machine, 2.0)   # the bit is in the air: tone only
-    tone = np.array([s.force_n for s in machine.drain_force_samples()])
+    tone = np.array([s.force_n for s in machine.drain_force_samples()]) - clamp_n
     # 70.18 Hz sampled at 80 Hz aliases to 9.82 Hz.
     spectrum = np.abs(np.fft.rfft(tone))
     frequencies = np.fft.rfftfreq(len(tone), 1 / 80.0)
@@ -135,10 +149,12 @@ def test_drilling_adds_thrust_and_the_spindle_tone(machine):
     assert np.max(np.abs(tone)) == pytest.approx(20.0, rel=0.05)
     state = run(machine, 0.95)   # feed 0.0064 m/s: in the material from 22 to 26 mm (3.4-4.1 s)
     assert 0.022 < state.tool.feed_m < 0.026
-    assert state.load_cell.force_n == pytest.approx(150.0, abs=21.0)
+    assert state.load_cell.force_n - clamp_n == pytest.approx(150.0, abs=21.0)
 
 
-def test_drill_feed_reaches_the_end_of_its_stroke_in_5_s_and_retracts(machine):
+def test_drill_feed_reaches_the_end_of_its_stroke_in_5_s_and_retracts():
+    machine = SimMachine(SimConfig(panel_contact_d1_m=0.07))
+    press_and_attach(machine)
     machine.set_drill(True, DRILL_LIMITS)
     assert not run(machine, 4.9).tool.feed_at_end
     state = run(machine, 0.2)

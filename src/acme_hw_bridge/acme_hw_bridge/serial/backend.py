@@ -29,6 +29,7 @@ import serial
 
 from acme_hw_bridge import backend as api
 from acme_hw_bridge.serial import io_board as proto
+from acme_hw_bridge.serial.board_faults import track_board_faults
 from acme_hw_bridge.serial.config import SerialConfig
 from acme_hw_bridge.serial.dynamixel import BridgePortHandler, DynamixelBus, DynamixelCommError, OperatingMode
 from acme_hw_bridge.serial.homing import HomingRun
@@ -45,27 +46,6 @@ _MAX_GUARD_FORCE_N = 65535.0            # u16 newtons on the wire
 _MAX_SHAFT_RAD = 256 * 2 * math.pi      # extended position mode range: +-256 turns
 _SAMPLE_FIELDS = {api.Subsystem.SERVOS: 'joints', api.Subsystem.Z_ACTUATORS: 'z_actuators',
                   api.Subsystem.LOAD_CELL: 'load_cell', api.Subsystem.VACUUM: 'vacuum', api.Subsystem.TOOL: 'tool'}
-_BOARD_FAULTS = {
-    proto.BoardFault.WATCHDOG: (api.FaultCode.COMM_LOSS, api.Subsystem.Z_ACTUATORS,
-                                'I/O board watchdog tripped (no SetOutputs, or the control loop stood still): '
-                                'drill off, Z retracted'),
-    proto.BoardFault.Z_SYNC: (api.FaultCode.Z_OUT_OF_SYNC, api.Subsystem.Z_ACTUATORS,
-                              'I/O board: Z actuators out of sync'),
-    proto.BoardFault.LOAD_CELL: (api.FaultCode.LOAD_CELL_STALE, api.Subsystem.LOAD_CELL,
-                                 'I/O board: HX711 not converting'),
-    proto.BoardFault.Z_OVERLOAD: (api.FaultCode.BACKEND_ERROR, api.Subsystem.Z_ACTUATORS,
-                                  'I/O board: Z actuator current limit'),
-    proto.BoardFault.ESTOP: (api.FaultCode.EMERGENCY_STOP, api.Subsystem.TOOL,
-                             'I/O board: emergency stop: drill off, Z stopped (release it, then home)'),
-    proto.BoardFault.COBOT_STOP: (api.FaultCode.COBOT_STOP, api.Subsystem.TOOL,
-                                  'I/O board: cobot safety stop: drill off, Z stopped (released, then home)'),
-    proto.BoardFault.AIR_PRESSURE: (api.FaultCode.AIR_PRESSURE, api.Subsystem.TOOL,
-                                    'I/O board: air pressure fell below its minimum while drilling'),
-    proto.BoardFault.DRILL_TIMEOUT: (api.FaultCode.DRILL_TIMEOUT, api.Subsystem.TOOL,
-                                     'I/O board: drill on-time limit reached, drill turned off'),
-    proto.BoardFault.CLAMP_LOST: (api.FaultCode.CLAMP_LOST, api.Subsystem.LOAD_CELL,
-                                  'I/O board: clamp force fell below the hold minimum while drilling'),
-}
 
 
 class SerialBackend(api.Backend):
@@ -386,13 +366,7 @@ class SerialBackend(api.Backend):
                 self._drill_on = False      # the board closed the drill valve: clearing the fault must not reopen it
             self._faults.pop(('comm', self._board_link.name), None)
             self.board_status = status
-            for fault, (code, subsystem, message) in _BOARD_FAULTS.items():
-                key = ('board', fault)
-                if fault in status.fault:
-                    if key not in self._faults:
-                        self._faults[key] = api.Fault(code, subsystem, 'io_board', message, stamp)
-                else:
-                    self._faults.pop(key, None)
+            track_board_faults(self._faults, status.fault, stamp)
             self._publish_joints()
 
     def _publish_joints(self):

@@ -94,7 +94,14 @@ class SimConfig:
     spindle_frequency_hz, spindle_force_amplitude_n : float
         Spindle tone in the measured force while the drill runs, Hz and N amplitude.
     watchdog_timeout_s : float
-        Device watchdog during a communication loss: drill off, Z retracted, servos stopped, s.
+        Device watchdogs (the I/O board's, configured by the host, and the servos' bus watchdog):
+        silent for this long, the board closes the drill and retracts Z, the servos stop, s.
+    supply_air_pa : float
+        Supply air at the machine, Pa gauge (the board keeps the drill closed below 620 kPa; the
+        Venturi pulls its full vacuum from 600 kPa up). Default 700 kPa, a healthy shop supply.
+    board_cycle_s : float
+        Host cycle of the I/O-board link: one SetOutputs -> Status exchange each (the serial
+        backend's ``cycle_period_s``), s.
     faults : tuple of FaultInjection
         Faults scheduled from the configuration.
     """
@@ -137,6 +144,8 @@ class SimConfig:
     spindle_frequency_hz: float = 70.18
     spindle_force_amplitude_n: float = 20.0
     watchdog_timeout_s: float = 0.1
+    supply_air_pa: float = 700e3
+    board_cycle_s: float = 0.01
     faults: tuple[FaultInjection, ...] = field(default=())
 
     def __post_init__(self):
@@ -145,9 +154,9 @@ class SimConfig:
                     'contact_stiffness_n_per_m', 'actuator_force_limit_n', 'vacuum_max_pa',
                     'vacuum_pump_time_constant_s', 'vacuum_release_time_constant_s',
                     'drill_feed_rate_m_s', 'drill_stroke_m', 'drill_retract_rate_m_s',
-                    'spindle_frequency_hz', 'watchdog_timeout_s')
+                    'spindle_frequency_hz', 'watchdog_timeout_s', 'board_cycle_s')
         non_negative = ('start_time_s', 'load_cell_noise_n', 'vacuum_noise_pa', 'drill_engage_feed_m',
-                        'panel_thickness_m', 'drill_thrust_n', 'spindle_force_amplitude_n')
+                        'panel_thickness_m', 'drill_thrust_n', 'spindle_force_amplitude_n', 'supply_air_pa')
         for name in positive:
             _check_finite(name, getattr(self, name), minimum=0.0, strict=True)
         for name in non_negative:
@@ -160,6 +169,9 @@ class SimConfig:
         for i, value in enumerate(self.panel_apex_xy_m):
             _check_finite(f'panel_apex_xy_m[{i}]', value, minimum=-math.inf, strict=False)
         self.panel_surface(0.0)  # shape, radii and grid file checked now, at configure
+        if not self.watchdog_timeout_s > self.board_cycle_s:
+            raise ValueError(f'board_cycle_s: expected below watchdog_timeout_s {self.watchdog_timeout_s} s '
+                             f'(the board would trip between two exchanges), got {self.board_cycle_s}')
         if self.step_s > 0.01:
             raise ValueError(f'step_s: expected <= 0.01 s (load cell, 100 Hz states), got {self.step_s}')
         if not 0.006 - 1e-12 <= self.z_speed_m_s <= 0.010 + 1e-12:

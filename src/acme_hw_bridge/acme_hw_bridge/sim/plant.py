@@ -19,12 +19,22 @@ Model
   drilling thrust (bit in the material) + spindle tone (drill running) + Gaussian noise.
 - Vacuum per cup: first-order pump-down towards ``vacuum_max_pa`` lowered by the cup's leak
   (exact discretisation), first-order release when the valve closes; a lost seal holds no vacuum.
-- Drill: the auto-feed advances at ``drill_feed_rate_m_s`` over the stroke while on, retracts when
-  off; the bit is in the material between ``drill_engage_feed_m`` and that plus the panel thickness.
-- Faults (``FaultInjection``, scheduled at a sim time): vacuum leak / seal loss on a cup, load cell
-  stuck / noisy, servo overload (error latched, torque off until ``clear_faults``), one Z actuator
-  out of sync, communication loss (state frozen and flagged stale, commands refused; after the
-  device watchdog timeout the drill turns off, Z retracts and the servos stop).
+- Drill: the auto-feed advances at ``drill_feed_rate_m_s`` over the stroke while its valve is
+  open, retracts when closed; the bit is in the material between ``drill_engage_feed_m`` and that
+  plus the panel thickness.
+- The I/O board is the firmware core itself (``sim.board``): it drives the Z actuators and the two
+  valves from the pins the physics above gives it (Z positions, load-cell conversions, gauge
+  vacuum, supply air ``supply_air_pa``, feed end, emergency-stop and cobot-stop inputs), so every
+  drill, Z and press safety decision (floors, interlocks, on-time, guarded and bounded press,
+  overdue sample, safety inputs, watchdog) is the board's own; the host commands reach it as
+  ``SetOutputs`` once per ``board_cycle_s``, and the valve, inhibit, air, guard stop and board
+  faults the bridge reads come from its ``Status``, as on the serial backend. The Venturi's vacuum
+  falls with the supply below its 6 bar.
+- Faults (``FaultInjection``, scheduled at a sim time): vacuum leak / seal loss / a marginal cup,
+  load cell stuck / noisy / silent, servo overload (error latched, torque off until
+  ``clear_faults``), one Z actuator out of sync, low supply air, the emergency-stop and cobot-stop
+  inputs, a board reboot, communication loss (state frozen and flagged stale, commands refused;
+  the board's watchdog closes the drill and retracts Z, the servos' bus watchdog stops them).
 """
 from __future__ import annotations
 
@@ -39,8 +49,8 @@ import acme_kinematics as ak
 from ..backend import (CUP_NAMES, JOINT_COUNT, BackendError, DrillLimits, Fault, FaultCode, FaultInjection,
                        FaultKind, ForceSample, JointGoal, JointSample, MachineState, Subsystem,
                        ToolSample, VacuumSample, ZActuatorSample)
-from ..io_board_firmware import press_speed_limit
 from .axes import advance_axes, stop_distance
+from .board import BoardLink, BoardPins
 from .config import SimConfig
 from .panel import Contact, nose_contact
 
@@ -52,7 +62,13 @@ DEFAULT_FAULT_MAGNITUDES = {
     FaultKind.VACUUM_LEAK: 150_000.0,     # Pa/s: holds ~20 kPa, far below any attach threshold
     FaultKind.LOAD_CELL_NOISY: 150.0,     # N RMS
     FaultKind.Z_OUT_OF_SYNC: 0.002,       # m
+    FaultKind.AIR_LOW: 600e3,             # Pa: under the board's 620 kPa
+    FaultKind.VACUUM_MARGINAL: 49e3,      # Pa: in the host's attach hysteresis band (48-50 kPa)
 }
+_CUP_FAULTS = (FaultKind.VACUUM_LEAK, FaultKind.SEAL_LOSS, FaultKind.Z_OUT_OF_SYNC, FaultKind.VACUUM_MARGINAL)
+_VENTURI_RATED_PA = 600e3       # 6 bar for the vacuum (3.4): below it the Venturi pulls less
+# What the board's link fields carry (PROTOCOL.md: u16 N and kN/m).
+_MAX_FORCE_N, _MAX_STIFFNESS_N_PER_M = 65535.0, 65535e3
 _WORKSPACE_X_M = (0.0, 0.302)   # maximum workspace (3.4): the stage's mechanical travel
 _WORKSPACE_Y_M = (0.0, 0.237)
 _TILT_STOP_RAD = math.radians(12.0)   # hard stops just beyond the +-10 deg range
@@ -93,29 +109,23 @@ class SimMachine:
         # Z: four actuators, one commanded d1.
         self._z_pos = np.full(4, q[0])
         self._z_vel = np.zeros(4)
-        self._z_goal = float(q[0])
-        self._z_speed = c.z_speed_m_s
         self._z_offset = np.zeros(4)
         self._z_target = self._z_pos.copy()
-        self._guard_force_n = 0.0
-        self._guard_stopped = False
-        self._press_peak_n = 0.0
-        self._press_stiffness = 0.0
-        self._z_goal_speed = c.z_speed_m_s
-        # Vacuum, drill.
+        # Vacuum, drill, air, safety inputs.
         self._vacuum = np.zeros(4)
         self._vacuum_reading = np.zeros(4)    # the gauges' latest sample (noise drawn once per step)
-        self._valve_open = False
         self._extra_leak = np.zeros(4)
         self._seal_lost = np.zeros(4, dtype=bool)
-        self._drill_on = False
-        self._drill_off_at_s = math.inf
+        self._vacuum_held_at = np.full(4, math.inf)   # vacuum_marginal: the most a cup holds, Pa
         self._feed = 0.0
+        self._supply_air_pa = c.supply_air_pa
+        self._estop = self._cobot_stop = False
         # Load cell.
         self._lc_period = 1.0 / c.load_cell_rate_hz
         self._lc_next_t = self._t
         self._lc_seq = 0
         self._lc_stuck = False
+        self._lc_silent = False
         self._lc_extra_noise = 0.0
         self._lc_latest = ForceSample(0.0, 0, c.load_cell_rate_hz, self._t)
         self._lc_queue: collections.deque[ForceSample] = collections.deque(
@@ -126,7 +136,13 @@ class SimMachine:
         self._comm_lost_since: float | None = None
         self._watchdog_fired = False
         self._frozen: MachineState | None = None
+        # The I/O board: the firmware core on these physics, configured by the host at once.
+        self._pins = BoardPins(self._z_pos, c.z_travel_m[1], c.z_speed_m_s, c.z_accel_m_s2, self._supply_air_pa)
+        self._link = BoardLink(self._pins, c.load_cell_rate_hz, c.watchdog_timeout_s, c.board_cycle_s,
+                               c.z_travel_m[1], c.z_speed_m_s)
         self._sample_load_cell()
+        self._update_pins()
+        self._link.exchange_if_due(self._t)
 
     # ------------------------------------------------------------------ time
     @property
@@ -145,6 +161,10 @@ class SimMachine:
         self._step_watchdog()
         while self._lc_next_t <= self._t + 1e-12:
             self._sample_load_cell()
+        self._update_pins()
+        if self._comm_lost_since is None:
+            self._link.exchange_if_due(self._t)
+        self._link.tick(self._t)
 
     # ------------------------------------------------------------------ commands
     def command_joints(self, goal: JointGoal) -> None:
@@ -163,15 +183,16 @@ class SimMachine:
             if abs(angle) > _TILT_STOP_RAD:
                 raise ValueError(f'{name}: expected within the hard stops +-{_TILT_STOP_RAD:.4f} rad, '
                                  f'got {angle}')
+        for name, value, most in (('stop_at_clamp_force_n', goal.stop_at_clamp_force_n, _MAX_FORCE_N),
+                                  ('press_peak_force_n', goal.press_peak_force_n, _MAX_FORCE_N),
+                                  ('contact_stiffness_n_per_m', goal.contact_stiffness_n_per_m,
+                                   _MAX_STIFFNESS_N_PER_M)):
+            if value > most:
+                raise ValueError(f'{name}: expected 0..{most:g} (I/O-board field), got {value}')
         self._servo_target = np.array([la, lb, tb, ta])
         self._servo_speed = np.minimum(np.asarray(goal.max_velocity[1:]), self._servo_hw_speed)
-        self._z_goal = float(d1)
-        self._z_goal_speed = self._z_speed = min(goal.max_velocity[0], self.config.z_speed_m_s)
-        self._guard_force_n = goal.stop_at_clamp_force_n
-        self._guard_stopped = False
-        self._press_peak_n, self._press_stiffness = goal.press_peak_force_n, goal.contact_stiffness_n_per_m
-        self._bound_press(self._lc_latest.force_n)
-        self._update_z_target()
+        self._link.z_command = (float(d1), min(goal.max_velocity[0], self.config.z_speed_m_s),
+                                goal.stop_at_clamp_force_n, goal.press_peak_force_n, goal.contact_stiffness_n_per_m)
 
     def stop_motion(self) -> None:
         """Brake every axis at its acceleration limit and hold where it stops."""
@@ -179,26 +200,28 @@ class SimMachine:
         self._stop_all_axes()
 
     def set_vacuum(self, on: bool) -> None:
-        """Open or close the Venturi valve."""
+        """Ask the board to open or close the Venturi valve (at the next host cycle)."""
         self._refuse_when_silent('set_vacuum')
-        self._valve_open = bool(on)
+        self._link.vacuum_on = bool(on)
 
     def set_drill(self, on: bool, limits: DrillLimits | None = None) -> None:
-        """Drill solenoid on (within ``limits``: the board's on-time bound) or off."""
+        """Ask the board for the drill within ``limits`` (it opens the valve only within its own
+        interlocks and floors), or for the drill off (at the next host cycle)."""
         self._refuse_when_silent('set_drill')
         if on and limits is None:
             raise ValueError('set_drill: drill on needs its DrillLimits')
-        if on and not self._drill_on:
-            self._drill_off_at_s = self._t + limits.max_on_s
-        self._drill_on = bool(on)
+        self._link.drill_limits = limits if on else None
 
     def clear_faults(self) -> None:
-        """Reboot faulted servos (torque back on, holding where they are)."""
+        """Reboot faulted servos (torque back on, holding where they are) and clear the board's
+        faults whose cause is gone (an exchange at once, so the next state shows what it left)."""
         self._refuse_when_silent('clear_faults')
         self._servo_target[self._servo_torque_off] = self._servo_pos[self._servo_torque_off]
         self._servo_torque_off[:] = False
-        for key in [k for k in self._hw_faults if k[0] in (FaultCode.SERVO_FAULT, FaultCode.DRILL_TIMEOUT)]:
+        for key in [k for k in self._hw_faults if k[0] is FaultCode.SERVO_FAULT]:
             del self._hw_faults[key]
+        self._link.clear_faults()
+        self._link.exchange(self._t)
 
     def inject_fault(self, injection: FaultInjection) -> None:
         """Schedule a fault (starts at ``injection.start_s``, at once if that has passed).
@@ -269,11 +292,14 @@ class SimMachine:
             velocity=(float(np.mean(self._z_vel)), *map(float, self._servo_vel)),
             effort=(force,) + (math.nan,) * (JOINT_COUNT - 1),
             stamp_s=t)
-        z = ZActuatorSample(tuple(map(float, self._z_pos)), self._guard_stopped, t)
-        vacuum = VacuumSample(tuple(map(float, self._vacuum_reading)), self._valve_open, t)
-        tool = ToolSample(self._drill_on, self._feed, self._feed >= self.config.drill_stroke_m - 1e-6, t,
-                          normality_error_rad=self.contact().tilt_error_rad)
-        return MachineState(t, joints, z, self._lc_latest, vacuum, tool, tuple(self._hw_faults.values()))
+        status = self._link.status      # what the bridge reads of the board, as on the serial backend
+        z = ZActuatorSample(tuple(map(float, self._z_pos)), status.guard_stopped, t)
+        vacuum = VacuumSample(tuple(map(float, self._vacuum_reading)), status.vacuum_valve, t)
+        tool = ToolSample(self._pins.drill_valve, self._feed, self._feed >= self.config.drill_stroke_m - 1e-6, t,
+                          normality_error_rad=self.contact().tilt_error_rad, valve_open=status.drill_valve,
+                          inhibit=int(status.drill_inhibit), air_pressure_pa=status.air_pressure_pa)
+        return MachineState(t, joints, z, self._lc_latest, vacuum, tool,
+                            tuple(self._hw_faults.values()) + tuple(self._link.faults.values()))
 
     def _refuse_when_silent(self, what: str) -> None:
         if self._comm_lost_since is not None:
@@ -281,17 +307,20 @@ class SimMachine:
                                'the devices do not answer')
 
     def _stop_all_axes(self) -> None:
+        c = self.config
         self._servo_target = self._servo_pos + stop_distance(self._servo_vel, self._servo_accel)
-        self._z_goal = float(np.mean(self._z_pos + stop_distance(self._z_vel, self.config.z_accel_m_s2)))
-        self._guard_force_n = 0.0
-        self._z_goal_speed = self._z_speed = self.config.z_speed_m_s   # no press bound left behind
-        self._update_z_target()
+        stop_d1 = float(np.mean(self._z_pos + stop_distance(self._z_vel, c.z_accel_m_s2)))
+        self._link.z_command = (min(max(stop_d1, c.z_travel_m[0]), c.z_travel_m[1]), c.z_speed_m_s, 0.0, 0.0, 0.0)
 
-    def _update_z_target(self) -> None:
-        low, high = self.config.z_travel_m
-        # An out-of-sync actuator is offset into the travel, so the spread shows even at home.
-        offset = np.where(self._z_goal + self._z_offset > high, -self._z_offset, self._z_offset)
-        self._z_target = np.clip(self._z_goal + offset, low, high)
+    def _update_pins(self) -> None:
+        """What the board's inputs read now."""
+        pins = self._pins
+        pins.z_positions_m = [float(z) for z in self._z_pos]
+        pins.vacuum_pa = [float(v) for v in self._vacuum_reading]
+        pins.air_pressure_pa = self._supply_air_pa
+        pins.feed_at_end = self._feed >= self.config.drill_stroke_m - 1e-6
+        pins.estop, pins.cobot_stop = self._estop, self._cobot_stop
+        pins.overloaded = self.true_clamp_force_n >= self.config.actuator_force_limit_n
 
     def _step_servos(self, dt: float) -> None:
         pos, vel = advance_axes(self._servo_pos, self._servo_vel, self._servo_target,
@@ -301,9 +330,16 @@ class SimMachine:
         self._servo_vel = np.where(off, 0.0, vel)
 
     def _step_z(self, dt: float) -> None:
+        """The four actuators towards the board's command (an out-of-sync one offset into the travel,
+        so the spread shows even at home)."""
         c = self.config
-        pos, vel = advance_axes(self._z_pos, self._z_vel, self._z_target, self._z_speed,
-                                c.z_accel_m_s2, dt)
+        low, high = c.z_travel_m
+        goal = self._pins.z_target_m
+        offset = np.where(goal + self._z_offset > high, -self._z_offset, self._z_offset)
+        self._z_target = np.clip(goal + offset, low, high)
+        # advance_axes needs a speed limit > 0: a tiny one brakes Z and holds it where the board says stop.
+        speed = max(1e-9, self._pins.z_speed_m_s)
+        pos, vel = advance_axes(self._z_pos, self._z_vel, self._z_target, speed, c.z_accel_m_s2, dt)
         force = self.true_clamp_force_n
         if force > 0.0:
             # The actuators slow down under load and stall at their force limit.
@@ -316,27 +352,22 @@ class SimMachine:
     def _step_vacuum(self, dt: float) -> None:
         c = self.config
         leak = np.asarray(c.cup_leak_rates_pa_s) + self._extra_leak
-        if self._valve_open:
+        if self._pins.vacuum_valve:
             tau = c.vacuum_pump_time_constant_s
-            steady = c.vacuum_max_pa - leak * tau
+            steady = c.vacuum_max_pa * min(1.0, self._supply_air_pa / _VENTURI_RATED_PA) - leak * tau
         else:
             tau = c.vacuum_release_time_constant_s
             steady = -leak * tau
         decay = math.exp(-dt / tau)
         self._vacuum = np.maximum(steady + (self._vacuum - steady) * decay, 0.0)
         self._vacuum[self._seal_lost] = 0.0
+        self._vacuum = np.minimum(self._vacuum, self._vacuum_held_at)
         # Sampled here, not at each read: reading the same instant twice gives the same sample.
         self._vacuum_reading = np.maximum(self._vacuum + self._rng.normal(0.0, c.vacuum_noise_pa, 4), 0.0)
 
     def _step_drill(self, dt: float) -> None:
         c = self.config
-        if self._drill_on and self._t >= self._drill_off_at_s:
-            # The board's own on-time bound, whatever the host does.
-            self._drill_on = False
-            self._hw_faults[(FaultCode.DRILL_TIMEOUT, 'drill')] = Fault(
-                FaultCode.DRILL_TIMEOUT, Subsystem.TOOL, 'drill',
-                'I/O board: drill on-time limit reached, drill turned off', self._t)
-        if self._drill_on:
+        if self._pins.drill_valve:
             self._feed = min(self._feed + c.drill_feed_rate_m_s * dt, c.drill_stroke_m)
         else:
             self._feed = max(self._feed - c.drill_retract_rate_m_s * dt, 0.0)
@@ -345,59 +376,40 @@ class SimMachine:
         if (self._comm_lost_since is None or self._watchdog_fired
                 or self._t - self._comm_lost_since < self.config.watchdog_timeout_s):
             return
-        # The devices heard nothing for the watchdog timeout: they make themselves safe.
+        # The servos heard nothing for their bus watchdog: they stop (the board's own watchdog closes
+        # the drill and retracts Z).
         self._watchdog_fired = True
-        self._drill_on = False
-        self._stop_all_axes()
-        self._z_goal = self.config.z_travel_m[1]
-        self._update_z_target()
+        self._servo_target = self._servo_pos + stop_distance(self._servo_vel, self._servo_accel)
 
     def _sample_load_cell(self) -> None:
         c = self.config
         t = self._lc_next_t
         self._lc_next_t += self._lc_period
+        if self._lc_silent:
+            return                    # the HX711 does not convert: neither the board nor the host hear of it
         self._lc_seq += 1
         if self._lc_stuck:
             value = self._lc_latest.force_n
         else:
             value = self.true_clamp_force_n
             bit_in = c.drill_engage_feed_m <= self._feed <= c.drill_engage_feed_m + c.panel_thickness_m
-            if self._drill_on and bit_in:
+            drilling = self._pins.drill_valve
+            if drilling and bit_in:
                 value += c.drill_thrust_n
-            if self._drill_on:
+            if drilling:
                 value += c.spindle_force_amplitude_n * math.sin(2.0 * math.pi * c.spindle_frequency_hz * t)
             value += self._rng.normal(0.0, math.hypot(c.load_cell_noise_n, self._lc_extra_noise))
         sample = ForceSample(float(value), self._lc_seq, c.load_cell_rate_hz, t)
+        self._pins.convert(sample.force_n)
         if self._frozen is None:
             self._lc_latest = sample
             self._lc_queue.append(sample)
-        descending = self._z_goal < float(np.mean(self._z_pos)) - 1e-6
-        if self._guard_force_n > 0.0 and value >= self._guard_force_n and descending:
-            # Guarded press: stop Z on this sample (the I/O board does this locally on the machine).
-            self._guard_force_n = 0.0
-            self._guard_stopped = True
-            self._z_goal = float(np.mean(self._z_pos + stop_distance(self._z_vel, c.z_accel_m_s2)))
-            self._update_z_target()
-        else:
-            self._bound_press(value)
-
-    def _bound_press(self, force_n: float) -> None:
-        """Bounded press (the board's own law, ``io_board_firmware.press_speed_limit``): the Z speed
-        towards the panel after this sample."""
-        descending = self._z_goal < float(np.mean(self._z_pos)) - 1e-6
-        if self._guard_force_n <= 0.0 or self._press_peak_n <= 0.0 or not descending:
-            self._z_speed = self._z_goal_speed
-            return
-        # advance_axes needs a speed limit > 0: a tiny one holds Z where the law says stop.
-        self._z_speed = max(1e-9, press_speed_limit(
-            force_n, self._press_peak_n, self._lc_period, self._press_stiffness, float(abs(np.mean(self._z_vel))),
-            self.config.z_accel_m_s2, self._z_goal_speed))
 
     def _validate_injection(self, injection: FaultInjection) -> None:
         kind, target = injection.kind, injection.target
         if not math.isfinite(injection.magnitude) or injection.magnitude < 0.0:
             raise ValueError(f'{kind.value}: magnitude: expected a finite value >= 0, got {injection.magnitude}')
-        if kind in (FaultKind.VACUUM_LEAK, FaultKind.SEAL_LOSS, FaultKind.Z_OUT_OF_SYNC):
+        if kind in _CUP_FAULTS:
             if target not in CUP_NAMES:
                 raise ValueError(f'{kind.value}: target: expected one of {CUP_NAMES}, got {target!r}')
         elif kind is FaultKind.SERVO_OVERLOAD:
@@ -427,7 +439,18 @@ class SimMachine:
                 f'{injection.target}: overload error (hardware error status bit 5), torque off', self._t)
         elif kind is FaultKind.Z_OUT_OF_SYNC:
             self._z_offset[CUP_NAMES.index(injection.target)] = magnitude
-            self._update_z_target()
+        elif kind is FaultKind.AIR_LOW:
+            self._supply_air_pa = magnitude
+        elif kind is FaultKind.ESTOP:
+            self._estop = True
+        elif kind is FaultKind.COBOT_STOP:
+            self._cobot_stop = True
+        elif kind is FaultKind.LOAD_CELL_SILENT:
+            self._lc_silent = True
+        elif kind is FaultKind.BOARD_REBOOT:
+            self._link.reboot()
+        elif kind is FaultKind.VACUUM_MARGINAL:
+            self._vacuum_held_at[CUP_NAMES.index(injection.target)] = magnitude
         elif kind is FaultKind.COMM_LOSS:
             if self._comm_lost_since is None:
                 state = self._snapshot()
@@ -441,10 +464,12 @@ class SimMachine:
         self._pending.clear()
         self._extra_leak[:] = 0.0
         self._seal_lost[:] = False
-        self._lc_stuck = False
+        self._lc_stuck = self._lc_silent = False
         self._lc_extra_noise = 0.0
         self._z_offset[:] = 0.0
-        self._update_z_target()
+        self._vacuum_held_at[:] = math.inf
+        self._supply_air_pa = self.config.supply_air_pa
+        self._estop = self._cobot_stop = False     # the inputs released (the board keeps its latch)
         self._comm_lost_since = None
         self._frozen = None
         # A latched servo error stays until clear_faults() reboots the servo, as on the real bus.
