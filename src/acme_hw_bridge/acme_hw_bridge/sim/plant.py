@@ -111,6 +111,7 @@ class SimMachine:
         self._z_vel = np.zeros(4)
         self._z_offset = np.zeros(4)
         self._z_target = self._z_pos.copy()
+        self._z_goal_m = float(q[0])         # the board's Z target (``_z_target``: per actuator, with offsets)
         # Vacuum, drill, air, safety inputs.
         self._vacuum = np.zeros(4)
         self._vacuum_reading = np.zeros(4)    # the gauges' latest sample (noise drawn once per step)
@@ -312,6 +313,11 @@ class SimMachine:
         stop_d1 = float(np.mean(self._z_pos + stop_distance(self._z_vel, c.z_accel_m_s2)))
         self._link.z_command = (min(max(stop_d1, c.z_travel_m[0]), c.z_travel_m[1]), c.z_speed_m_s, 0.0, 0.0, 0.0)
 
+    def _update_z_target(self) -> None:
+        low, high = self.config.z_travel_m
+        offset = np.where(self._z_goal_m + self._z_offset > high, -self._z_offset, self._z_offset)
+        self._z_target = np.clip(self._z_goal_m + offset, low, high)
+
     def _update_pins(self) -> None:
         """What the board's inputs read now."""
         pins = self._pins
@@ -333,10 +339,10 @@ class SimMachine:
         """The four actuators towards the board's command (an out-of-sync one offset into the travel,
         so the spread shows even at home)."""
         c = self.config
-        low, high = c.z_travel_m
         goal = self._pins.z_target_m
-        offset = np.where(goal + self._z_offset > high, -self._z_offset, self._z_offset)
-        self._z_target = np.clip(goal + offset, low, high)
+        if goal != self._z_goal_m:
+            self._z_goal_m = goal
+            self._update_z_target()
         # advance_axes needs a speed limit > 0: a tiny one brakes Z and holds it where the board says stop.
         speed = max(1e-9, self._pins.z_speed_m_s)
         pos, vel = advance_axes(self._z_pos, self._z_vel, self._z_target, speed, c.z_accel_m_s2, dt)
@@ -439,6 +445,7 @@ class SimMachine:
                 f'{injection.target}: overload error (hardware error status bit 5), torque off', self._t)
         elif kind is FaultKind.Z_OUT_OF_SYNC:
             self._z_offset[CUP_NAMES.index(injection.target)] = magnitude
+            self._update_z_target()
         elif kind is FaultKind.AIR_LOW:
             self._supply_air_pa = magnitude
         elif kind is FaultKind.ESTOP:
@@ -467,6 +474,7 @@ class SimMachine:
         self._lc_stuck = self._lc_silent = False
         self._lc_extra_noise = 0.0
         self._z_offset[:] = 0.0
+        self._update_z_target()
         self._vacuum_held_at[:] = math.inf
         self._supply_air_pa = self.config.supply_air_pa
         self._estop = self._cobot_stop = False     # the inputs released (the board keeps its latch)
