@@ -254,7 +254,11 @@ def test_comm_loss_freezes_stale_refuses_and_the_watchdog_makes_safe():
     assert not truth.tool.drill_on and truth.joints.position[0] == pytest.approx(0.076)
     assert truth.vacuum.valve_open
     machine.inject_fault(FaultInjection(FaultKind.CLEAR))
-    assert not run(machine, 0.1).joints.stale
+    state = run(machine, 0.1)
+    assert not state.joints.stale and not state.tool.valve_open     # reconnected: the drill stays off
+    assert 'comm_loss' in [f.code.value for f in state.faults]       # the board's watchdog, latched until home
+    machine.clear_faults()
+    assert not machine.read_state().faults
 
 
 @pytest.mark.parametrize('injection, match', [

@@ -11,8 +11,10 @@ import pytest
 HERE = pathlib.Path(__file__).parent
 FIRMWARE = HERE.parents[1] / 'firmware' / 'io_board'
 PROGRAMS = ('core_scenario.py', 'play_core_scenario.py', 'standin_machine.py', 'check_main.py')
-# Wall time for one interpreter run (a loaded 2-core host: about 10 s each, three at once).
-RUN_TIMEOUT_S = 240
+# Wall time for one interpreter run: about 10 s each, three at once, on a quiet 2-core host; minutes
+# when it is loaded (run_micropython.py gives the guest 300 s).
+RUN_TIMEOUT_S = 600
+pytestmark = pytest.mark.timeout(RUN_TIMEOUT_S + 60)    # whichever test waits for the runs
 # What a firmware author used to CPython could write (int.bit_count: CPython 3.10+, not MicroPython).
 CPYTHON_ONLY = ('    def _status(self, seq, now_ms):\n',
                 '    def _status(self, seq, now_ms):\n        active = self.faults.bit_count()  # noqa\n')

@@ -141,6 +141,11 @@ class BoardLink:
         self.board = fw.IoBoard(self.pins, self.boot_count, fw.RESET_POWER_ON)
 
     # -- host side ------------------------------------------------------------------------------
+    def reconnect(self):
+        """After a lost link, as the serial backend reconnects: Configure again, then hold Z
+        where it is (keep retracting if the board latched a fault) with the drill off."""
+        self._configured = False
+
     def clear_faults(self):
         """The next SetOutputs asks the board to clear the faults whose cause is gone."""
         self._clear = True

@@ -478,6 +478,8 @@ class SimMachine:
         self._vacuum_held_at[:] = math.inf
         self._supply_air_pa = self.config.supply_air_pa
         self._estop = self._cobot_stop = False     # the inputs released (the board keeps its latch)
+        if self._comm_lost_since is not None:
+            self._link.reconnect()
         self._comm_lost_since = None
         self._frozen = None
         # A latched servo error stays until clear_faults() reboots the servo, as on the real bus.
