@@ -6,8 +6,8 @@ emulator): the floors, the drill interlocks and their checks while the valve is 
 on-time limit, the guarded and bounded press, the overdue load-cell stop, the safety inputs,
 the watchdog. Two stand-ins meet it, as on the machine:
 
-- :class:`BoardPins`: what its pins see and drive, written and read by ``sim.plant`` each step
-  (Z actuators, load cell, cup vacuum, supply air, feed-end sensor, safety inputs, valves);
+- ``board_pins.BoardPins``: what its pins see and drive, written and read by ``sim.plant`` each
+  step (Z actuators, load cell, cup vacuum, supply air, feed-end sensor, safety inputs, valves);
 - :class:`BoardLink`: the host side of the link, as the serial backend runs it: ``Configure``
   once (again after a board reboot), then one ``SetOutputs`` -> ``Status`` exchange per host
   cycle, through the host codec (``serial.io_board``); what the bridge reads of the board (valve,
@@ -22,78 +22,10 @@ from .. import io_board_firmware as fw
 from ..serial import io_board as proto
 from ..serial.board_faults import track_board_faults
 
-__all__ = ['BoardPins', 'BoardLink', 'AIR_MIN_PA']
+__all__ = ['BoardLink', 'AIR_MIN_PA']
 
 #: The minimum air the host configures (the serial backend's default; the board's floor is the same).
 AIR_MIN_PA = fw.AIR_FLOOR_PA
-
-
-class BoardPins:
-    """The board's pins on the simulated machine (the duck-typed hardware of ``IoBoard``).
-
-    The plant writes the inputs (``z_positions_m``, ``vacuum_pa``, ``air_pressure_pa``,
-    ``feed_at_end``, ``estop``, ``cobot_stop``, ``overloaded``, a new load-cell conversion with
-    :meth:`convert`) and reads the outputs (``z_target_m``, ``z_speed_m_s``, ``drill_valve``,
-    ``vacuum_valve``, ``load_cell_rate_hz``).
-    """
-
-    def __init__(self, z_positions_m, z_stroke_m, z_max_speed_m_s, z_accel_m_s2, air_pressure_pa):
-        self.z_stroke_m, self.z_max_speed_m_s, self.z_accel_m_s2 = z_stroke_m, z_max_speed_m_s, z_accel_m_s2
-        self.z_positions_m = list(z_positions_m)
-        self.z_target_m, self.z_speed_m_s = sum(self.z_positions_m) / len(self.z_positions_m), 0.0
-        self.vacuum_pa = [0.0] * api.CUP_COUNT
-        self.air_pressure_pa = air_pressure_pa
-        self.feed_at_end = self.estop = self.cobot_stop = self.overloaded = False
-        self.drill_valve = self.vacuum_valve = False
-        self.load_cell_rate_hz = 10
-        self._conversion_n = None
-
-    def power_on(self):
-        """A board reset: relays and valves unpowered, so Z stops where it is."""
-        self.z_target_m, self.z_speed_m_s = sum(self.z_positions_m) / len(self.z_positions_m), 0.0
-        self.drill_valve = self.vacuum_valve = False
-
-    def convert(self, force_n):
-        """The HX711 finished a conversion (data ready until the board reads it)."""
-        self._conversion_n = force_n
-
-    # -- IoBoard's view -------------------------------------------------------------------------
-    def read_z_positions_m(self):
-        return self.z_positions_m
-
-    def command_z(self, target_m, speed_m_s):
-        self.z_target_m, self.z_speed_m_s = target_m, speed_m_s
-
-    def z_overloaded(self):
-        return self.overloaded
-
-    def read_load_cell(self):
-        sample, self._conversion_n = self._conversion_n, None
-        return sample
-
-    def read_vacuum_pa(self):
-        return self.vacuum_pa
-
-    def read_air_pressure_pa(self):
-        return self.air_pressure_pa
-
-    def read_feed_at_end(self):
-        return self.feed_at_end
-
-    def read_estop(self):
-        return self.estop
-
-    def read_cobot_stop(self):
-        return self.cobot_stop
-
-    def set_drill_valve(self, on):
-        self.drill_valve = bool(on)
-
-    def set_vacuum_valve(self, on):
-        self.vacuum_valve = bool(on)
-
-    def set_load_cell_rate(self, rate_hz):
-        self.load_cell_rate_hz = rate_hz
 
 
 class BoardLink:
@@ -101,7 +33,7 @@ class BoardLink:
 
     Parameters
     ----------
-    pins : BoardPins
+    pins : board_pins.BoardPins
     hx711_rate_hz : int
         10 or 80.
     watchdog_timeout_s : float

@@ -50,7 +50,8 @@ from ..backend import (CUP_NAMES, JOINT_COUNT, BackendError, DrillLimits, Fault,
                        FaultKind, ForceSample, JointGoal, JointSample, MachineState, Subsystem,
                        ToolSample, VacuumSample, ZActuatorSample)
 from .axes import advance_axes, stop_distance
-from .board import BoardLink, BoardPins
+from ..board_pins import BoardPins
+from .board import BoardLink
 from .config import SimConfig
 from .panel import Contact, nose_contact
 

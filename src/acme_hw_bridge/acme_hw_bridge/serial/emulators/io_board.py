@@ -17,6 +17,7 @@ import threading
 import time
 
 from acme_hw_bridge import io_board_firmware as fw
+from acme_hw_bridge.board_pins import BoardPins
 from acme_hw_bridge.serial import io_board as proto
 from acme_hw_bridge.serial.emulators.pty_device import PtyDevice
 
@@ -31,71 +32,34 @@ _VENT_TAU_S = 0.1
 _SUPPLY_PRESSURE_PA = 700e3     # 7 bar: above the 620 kPa (90 psi) the drill and Venturi need
 
 
-class _Hardware:
+class _Hardware(BoardPins):
     """What the firmware's pins see: actuators, sensors, valves and inputs (the board's lock held)."""
 
     def __init__(self, z_stroke_m, contact_height_m, contact_stiffness_n_m, z_max_speed_m_s, z_force_limit_n,
                  load_cell_noise_n, seed):
-        self.z_stroke_m = z_stroke_m
-        self.z_max_speed_m_s = z_max_speed_m_s
-        self.z_accel_m_s2 = 0.0            # relay-driven actuators: full speed at once
+        self.z_base_m = z_stroke_m
+        self.z_lag_m = [0.0] * proto.Z_ACTUATOR_COUNT
+        # Relay-driven actuators: full speed at once (no acceleration limit).
+        super().__init__(self.read_z_positions_m(), z_stroke_m, z_max_speed_m_s, 0.0, _SUPPLY_PRESSURE_PA)
         self.contact_height_m = contact_height_m
         self.contact_stiffness_n_m = contact_stiffness_n_m
         self.z_force_limit_n = z_force_limit_n
         self.load_cell_noise_n = load_cell_noise_n
         self.random = random.Random(seed)
-        self.z_base_m = z_stroke_m
-        self.z_lag_m = [0.0] * proto.Z_ACTUATOR_COUNT
-        self.z_target_m, self.z_speed_m_s = z_stroke_m, 0.0
-        self.stalled = False
-        self.drill_valve = self.vacuum_valve = False
         self.feed_m = 0.0
-        self.vacuum_pa = [0.0] * proto.CUP_COUNT
         self.leak_pa_s = [0.0] * proto.CUP_COUNT
-        self.air_pressure_pa = _SUPPLY_PRESSURE_PA
-        self.estop = self.cobot_stop = False
-        self.hx711_rate_hz = 10
         self.load_cell_stuck = False
         self.conversion_s = None          # time of the next conversion
-        self.pending_sample_n = None
 
-    # -- the firmware's view --------------------------------------------------------------------
+    # -- the firmware's view where it differs from plain pins -------------------------------------
     def read_z_positions_m(self):
         return [self.z_base_m + lag for lag in self.z_lag_m]
-
-    def command_z(self, target_m, speed_m_s):
-        self.z_target_m, self.z_speed_m_s = target_m, speed_m_s
-
-    def z_overloaded(self):
-        return self.stalled
-
-    def read_load_cell(self):
-        sample, self.pending_sample_n = self.pending_sample_n, None
-        return sample
-
-    def read_vacuum_pa(self):
-        return list(self.vacuum_pa)
-
-    def read_air_pressure_pa(self):
-        return self.air_pressure_pa
 
     def read_feed_at_end(self):
         return self.feed_m >= _FEED_STROKE_M
 
-    def read_estop(self):
-        return self.estop
-
-    def read_cobot_stop(self):
-        return self.cobot_stop
-
-    def set_drill_valve(self, on):
-        self.drill_valve = bool(on)
-
-    def set_vacuum_valve(self, on):
-        self.vacuum_valve = bool(on)
-
     def set_load_cell_rate(self, rate_hz):
-        self.hx711_rate_hz = rate_hz
+        super().set_load_cell_rate(rate_hz)
         self.conversion_s = None       # conversions start again at the new rate
 
     # -- physics --------------------------------------------------------------------------------
@@ -110,8 +74,8 @@ class _Hardware:
         step = max(-self.z_speed_m_s * dt_s, min(self.z_speed_m_s * dt_s, error))
         before = self.z_base_m
         self.z_base_m += step
-        self.stalled = step < 0 and self.force_n() >= self.z_force_limit_n
-        if self.stalled:
+        self.overloaded = step < 0 and self.force_n() >= self.z_force_limit_n
+        if self.overloaded:
             self.z_base_m = before           # the actuators' current limit: they stall against the panel
         if self.drill_valve:
             self.feed_m = min(_FEED_STROKE_M, self.feed_m + _FEED_RATE_M_S * dt_s)
@@ -132,7 +96,7 @@ class _Hardware:
             self.conversion_s = now_s + period_s
         if now_s < self.conversion_s or self.load_cell_stuck:
             return
-        self.pending_sample_n = self.force_n() + self.random.gauss(0.0, self.load_cell_noise_n)
+        self.convert(self.force_n() + self.random.gauss(0.0, self.load_cell_noise_n))
         # The HX711's own grid; after a stall of this process (a loaded host) it starts again from now.
         late = now_s - self.conversion_s > period_s
         self.conversion_s = now_s + period_s if late else self.conversion_s + period_s
@@ -248,6 +212,7 @@ class IoBoardEmulator(PtyDevice):
         """The board resets: the firmware starts again (unconfigured, valves closed), boot count + 1."""
         with self._lock:
             self.boot_count += 1
+            self.hardware.power_on()            # relays unpowered: Z stops where it is, valves close
             self.hardware.set_load_cell_rate(10)
             self.board = fw.IoBoard(self.hardware, self.boot_count, fw.RESET_POWER_ON)
 
