@@ -32,9 +32,10 @@ Model
   falls with the supply below its 6 bar.
 - Faults (``FaultInjection``, scheduled at a sim time): vacuum leak / seal loss / a marginal cup,
   load cell stuck / noisy / silent, servo overload (error latched, torque off until
-  ``clear_faults``), one Z actuator out of sync, low supply air, the emergency-stop and cobot-stop
-  inputs, a board reboot, communication loss (state frozen and flagged stale, commands refused;
-  the board's watchdog closes the drill and retracts Z, the servos' bus watchdog stops them).
+  ``clear_faults``), one Z actuator out of sync (it slips by the offset and keeps it), low supply
+  air, the emergency-stop and cobot-stop inputs, a board reboot, communication loss (state frozen
+  and flagged stale, commands refused; the board's watchdog closes the drill and retracts Z, the
+  servos' bus watchdog stops them).
 """
 from __future__ import annotations
 
@@ -445,8 +446,14 @@ class SimMachine:
                 FaultCode.SERVO_FAULT, Subsystem.SERVOS, injection.target,
                 f'{injection.target}: overload error (hardware error status bit 5), torque off', self._t)
         elif kind is FaultKind.Z_OUT_OF_SYNC:
-            self._z_offset[CUP_NAMES.index(injection.target)] = magnitude
+            # The actuator slips by the offset at once (so the spread shows even while the board holds
+            # Z still) and keeps it as Z moves.
+            index = CUP_NAMES.index(injection.target)
+            self._z_offset[index] = magnitude
             self._update_z_target()
+            low, high = self.config.z_travel_m
+            slip = self._z_target[index] - min(max(self._z_goal_m, low), high)
+            self._z_pos[index] = min(max(self._z_pos[index] + slip, low), high)
         elif kind is FaultKind.AIR_LOW:
             self._supply_air_pa = magnitude
         elif kind is FaultKind.ESTOP:
