@@ -328,7 +328,9 @@ class SimMachine:
         pins.air_pressure_pa = self._supply_air_pa
         pins.feed_at_end = self._feed >= self.config.drill_stroke_m - 1e-6
         pins.estop, pins.cobot_stop = self._estop, self._cobot_stop
-        pins.overloaded = self.true_clamp_force_n >= self.config.actuator_force_limit_n
+        # The drivers' current limit: only while the actuators push (a nose that merely rests there does not).
+        pins.overloaded = bool(np.any(self._z_vel < 0.0)) and \
+            self.true_clamp_force_n >= self.config.actuator_force_limit_n
 
     def _step_servos(self, dt: float) -> None:
         pos, vel = advance_axes(self._servo_pos, self._servo_vel, self._servo_target,
