@@ -43,6 +43,8 @@
       drill_requester_timeout_s: 0.6    # drill action: off when its client sends no heartbeat this long (wall)
       press_overshoot_fraction: 0.04    # bounded press: a guarded descent slows so the peak stays within this
       contact_stiffness_n_per_m: 2.77e6 # ... assuming this panel stiffness (Appendix C)
+      drill_valve_open_timeout_s: 0.3   # drill goal fails when the board has not opened the valve by then
+      min_air_pressure_pa: 620000.0     # drill refused below this supply air (never below the board's 620 kPa)
     sim:                          # acme_hw_bridge.sim.SimConfig (defaults: the thesis' figures)
       real_time_factor: 1.0       # sim seconds per wall second
       step_s: 0.0025              # physics step

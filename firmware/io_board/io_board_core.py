@@ -88,6 +88,7 @@ NACK_UNKNOWN_TYPE, NACK_BAD_LENGTH, NACK_BAD_VALUE, NACK_BAD_VERSION, NACK_NOT_C
 RESET_POWER_ON, RESET_WATCHDOG, RESET_SOFT = 0, 1, 2
 
 Z_SYNC_TOLERANCE_M = 0.002
+AIR_MIN_PA = 620e3              # supply air the drill needs (90 psi), the power-on minimum
 _LOAD_CELL_DEAD_PERIODS = 4     # HX711 silent this many periods = not converting
 _HX711_SETTLING_MS = 400        # HX711 output settling time after a rate change (datasheet, 10 Hz)
 _REACTION_S = 0.002             # data-ready to Z stopped: the main loop's poll (1 ms) and the relays' switching
@@ -205,7 +206,7 @@ class IoBoard:
         self.configured = False
         self.hx711_rate_hz = 10
         self.watchdog_ms = 0
-        self.air_min_pa = 620e3
+        self.air_min_pa = AIR_MIN_PA
         self.faults = 0
         self.drill_open = False
         self.vacuum_open = False

@@ -196,12 +196,13 @@ class Graph:
         assert result.success, result.message
         return result
 
-    def attach_press_and_drill(self):
+    def attach_press_and_drill(self, duration=20.0):
+        """Attached, pressed and drilling (a Drill goal kept alive by heartbeats); its goal handle."""
         self.attach()
         self.press()
-        response = self.set_bool('drill', True)
-        assert response.success, response.message
+        handle = self.send_drill(duration=duration)
         self.wait_for(lambda: self.machine.read_state().tool.feed_m > 0.001, 'drill feeding')
+        return handle
 
 
 
@@ -291,10 +292,9 @@ def test_guarded_press_stops_at_the_clamp_force_and_drill_runs(graph):
     assert result.final_state.position[0] < PANEL_D1_M
     tool = graph.wait_for_message('tool_state', lambda m: m.nose_pressed, 'nose pressed')
     assert tool.fault == ''
-    response = graph.set_bool('drill', True)
-    assert response.success, response.message
-    graph.wait_for_message('tool_state', lambda m: m.feed_at_end, 'feed at the end of its stroke')
-    assert graph.set_bool('drill', False).success
+    result = graph.drill(duration=0.5, until_feed_end=True, timeout=10.0)
+    assert result.success and result.feed_at_end and result.error_code == Drill.Result.NONE, result.message
+    assert result.drill_time >= 0.5
 
 
 def test_cartesian_move_travels_at_height_and_gives_feedback(graph):
@@ -360,15 +360,15 @@ def test_move_refused_with_the_reason(graph, goal, reason):
 
 
 def test_drill_refused_without_vacuum(graph):
-    response = graph.set_bool('drill', True)
-    assert not response.success and 'vacuum not attached' in response.message
+    result = graph.drill(duration=0.5)
+    assert result.error_code == Drill.Result.INTERLOCK and 'vacuum not attached' in result.message
     assert not graph.machine.read_state().tool.drill_on
 
 
 def test_drill_refused_without_clamp_force(graph):
     graph.attach()
-    response = graph.set_bool('drill', True)
-    assert not response.success and 'clamp force' in response.message and 'below the threshold' in response.message
+    result = graph.drill(duration=0.5)
+    assert result.error_code == Drill.Result.INTERLOCK and 'below the threshold' in result.message
     assert not graph.machine.read_state().tool.drill_on
 
 
@@ -384,7 +384,7 @@ def test_no_xy_or_tilt_motion_while_pressed(graph):
 def test_no_motion_and_no_vacuum_release_while_drilling(graph):
     graph.attach_press_and_drill()
     result = graph.move_joints(acme_z=D1_MAX_M)
-    assert not result.success and 'drill is on' in result.message
+    assert result.error_code == MoveTo.Result.BUSY and 'drill goal is running' in result.message
     response = graph.set_bool('vacuum', False)
     assert not response.success and 'drill is on' in response.message
     assert graph.machine.read_state().vacuum.valve_open
@@ -436,30 +436,8 @@ def _assert_made_safe_and_latched(graph, named, since, tool_state_published=True
         tool = graph.wait_for_message('tool_state', lambda m: named in m.fault, f'tool_state.fault {named}',
                                       since=since)
         assert not tool.drill_on
-        assert not graph.set_bool('drill', True).success   # latched until home
+        assert graph.drill(duration=0.5).error_code == Drill.Result.INTERLOCK   # latched until home
     return diag
-
-
-DRILL_MAX_ON_S = 3.0
-
-
-@pytest.mark.parametrize('graph', [{'interlocks.drill_max_on_s': DRILL_MAX_ON_S}], indirect=True, ids=['params'])
-def test_a_drill_left_on_by_a_silent_client_is_turned_off_after_drill_max_on_s(graph):
-    # The client turns the drill on legitimately, then sends nothing more (as if it had crashed).
-    graph.watch('tool_state', '/diagnostics')
-    graph.attach()
-    graph.press()
-    start = time.monotonic()
-    assert graph.set_bool('drill', True).success
-    diag = _assert_made_safe_and_latched(graph, 'drill_timeout', start)
-    tool_status = next(s for s in diag.status if s.name == 'bridge: tool')
-    # The bridge's dead-man or the board's own on-time bound, the same limit: whichever sees it first.
-    assert f'> drill_max_on_s {DRILL_MAX_ON_S:g} s' in tool_status.message or \
-        'I/O board: drill on-time limit reached' in tool_status.message
-    # Not before its time: the drill was seen on for the whole limit (sim time of the tool samples).
-    # tool_state comes at 20 Hz: the first and last samples showing it on are each up to a period inside.
-    on_stamps = [_stamp_s(m) for m in graph.messages('tool_state', start) if m.drill_on]
-    assert max(on_stamps) - min(on_stamps) >= DRILL_MAX_ON_S - 0.2
 
 
 # cup_3 leaks so that it holds 50 Pa above the 50 kPa attach threshold: 80 kPa - (500 + leak) Pa/s x 0.4 s.
@@ -496,7 +474,7 @@ def test_cancel_stops_retracts_and_reports(graph):
     graph.wait_for(lambda: max(map(abs, graph.machine.read_state().joints.velocity[1:3])) > 0.005, 'X-Y moving')
     _wait_future(handle.cancel_goal_async(), 'cancel')
     result = _wait_future(handle.get_result_async(), 'result').result
-    assert not result.success and 'canceled' in result.message and 'Z retracted' in result.message
+    assert result.error_code == MoveTo.Result.CANCELED and 'Z retracting' in result.message
     graph.wait_for(lambda: max(abs(v) for v in graph.machine.read_state().joints.velocity) == 0.0, 'stopped')
     assert graph.machine.read_state().joints.position[0] == pytest.approx(D1_MAX_M)
 
@@ -505,7 +483,7 @@ def test_stop_all_during_a_press_retracts(graph):
     graph.attach()
     graph.press()
     response = graph.trigger('stop_all')
-    assert response.success and 'Z retracted' in response.message
+    assert response.success and 'Z retracting' in response.message
     graph.wait_for(lambda: graph.machine.read_state().joints.position[0] >= D1_MAX_M - 1e-6, 'Z retracted')
 
 
@@ -574,16 +552,18 @@ def test_the_same_commands_drive_the_serial_backend_on_emulated_devices(tmp_path
             return bool(motors) and max(map(abs, motors[-1].velocity)) < 1e-4
         g.wait_for(motors_still, 'still motors from the serial backend')
         np.testing.assert_allclose(g.messages('motor_states')[-1].position, ak.HOME_Q, atol=1e-3)
-        assert 'vacuum not attached' in g.set_bool('drill', True).message
+        assert 'vacuum not attached' in g.drill(duration=0.5).message
         g.attach()
         result = g.press(700.0)
         # Stopped by the board's guard on its own sample: the host's latest may be a little short of it.
         assert result.clamp_force == pytest.approx(700.0, rel=0.05)
         assert 'nose is pressed' in g.move_joints(acme_corexy_a=0.03).message
-        assert g.set_bool('drill', True).success
+        handle = g.send_drill(duration=20.0)
+        g.wait_for(lambda: devices.io_board.drill_valve, 'drill valve open on the I/O board')
         assert g.trigger('stop_all').success
         g.wait_for(lambda: not devices.io_board.drill_valve and devices.io_board.z_target_m >= D1_MAX_M - 1e-6,
                    'drill off and Z retracting on the I/O board')
+        assert _wait_future(handle.get_result_async(), 'drill result').result.error_code == Drill.Result.STOPPED
         assert 'sim backend' in g.inject('seal_loss', 'cup_1').message
 
 
@@ -673,7 +653,7 @@ def test_no_motion_while_the_drill_action_runs(graph):
     assert not result.success and 'drill' in result.message
     handle.cancel_goal_async()
     drill = _wait_future(handle.get_result_async(), 'drill result').result
-    assert not drill.success and 'canceled' in drill.message and 'Z retracted' in drill.message
+    assert drill.error_code == Drill.Result.CANCELED and 'Z retracting' in drill.message
 
 
 def test_a_drill_whose_requester_goes_silent_stops_within_1_s(graph):

@@ -20,8 +20,7 @@ def serial_graph_fixture(tmp_path):
 def drilling(graph, devices):
     graph.attach()
     graph.press(700.0)
-    response = graph.set_bool('drill', True)
-    assert response.success, response.message
+    graph.send_drill(duration=20.0)
     graph.wait_for(lambda: devices.io_board.drill_valve, 'drill valve open on the board')
 
 

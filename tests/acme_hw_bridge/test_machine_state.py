@@ -61,7 +61,7 @@ def test_modes_follow_a_press_a_drill_and_a_fault_and_repeat_periodically(graph)
     graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_PRESSING, 'pressing', since=start)
     result = _wait_future(handle.get_result_async(), 'move_to result').result
     assert result.success, result.message
-    assert graph.set_bool('drill', True).success
+    graph.send_drill(duration=20.0)
     graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_DRILLING, 'drilling', since=start)
     graph.inject('seal_loss', 'cup_2')
     fault = graph.wait_for_message('machine_state', lambda m: m.mode == MachineState.MODE_FAULT, 'fault',

@@ -13,8 +13,10 @@ Conventions (shared with the whole stack)
   Pressing onto the panel = d1 decreasing below the contact height.
 - Times are seconds on the backend's own time base, returned by :meth:`Backend.now_s`:
   simulated time for the sim backend (``simulated_clock`` is True, the bridge publishes it on
-  ``/clock``), POSIX system time (``time.time()``) for the serial backend, so that sample stamps
-  convert directly to ROS stamps in both cases.
+  ``/clock``), the monotonic clock (``time.monotonic()``) for the serial backend, so that every
+  interlock, dead-man, staleness check and duration is immune to a stepped system clock (a
+  Raspberry Pi has no RTC; NTP steps it). :meth:`Backend.stamp_s` turns a backend time into the
+  time of a ROS stamp (wall time only there).
 - Every sample carries the time it was *measured* (``stamp_s``) and a ``stale`` flag the backend
   raises when it knows the value is old (port lost, device silent). The bridge additionally
   judges staleness itself from ``stamp_s`` against its timeouts; a backend never refreshes a
@@ -511,7 +513,11 @@ class Backend(abc.ABC):
 
     @abc.abstractmethod
     def now_s(self) -> float:
-        """Current time on the backend's time base, s (simulated or POSIX system time)."""
+        """Current time on the backend's time base, s (simulated or monotonic)."""
+
+    def stamp_s(self, t: float) -> float:
+        """Backend time ``t`` as the time of a ROS stamp, s (the default: the same, as for a simulated clock)."""
+        return t
 
     @abc.abstractmethod
     def read_state(self) -> MachineState:
@@ -549,7 +555,7 @@ class Backend(abc.ABC):
 
     @abc.abstractmethod
     def stop_motion(self) -> None:
-        """Decelerate every joint at its acceleration limit and hold where it stops."""
+        """Decelerate every joint at its acceleration limit and hold where it stops; ends a referencing run."""
 
     @abc.abstractmethod
     def set_vacuum(self, on: bool) -> None:

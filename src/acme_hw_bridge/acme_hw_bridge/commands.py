@@ -24,8 +24,9 @@ from acme_msgs.srv import InjectFault
 from .backend import BackendError, FaultInjection, FaultKind, MachineState
 from .control import ControlLoop
 from .drilling import DrillExecutor
-from .interlocks import CommandRefusedError
-from .motion import MotionExecutor
+from .interlocks import CommandRefusedError, InvalidCommandError, LimitRefusedError
+from .motion import MotionExecutor, refusal_code
+from .outcomes import MoveOutcome
 from .referencing import retract_z, run_referencing
 from .stamps import to_stamp
 
@@ -82,19 +83,22 @@ class CommandInterfaces:
         return response
 
     def _on_drill(self, request, response):
-        """Drill solenoid on (interlocked) or off (always)."""
+        """Drill off (always; a running drill goal ends STOPPED). Never on: only the bounded, heartbeat-
+        watched Drill action switches the drill on."""
         c = self._control
         with c.lock:
             try:
                 if request.data:
-                    state = c.require_active()
-                    self._drilling.check_can_start(state)
-                elif c.backend is None:
+                    raise CommandRefusedError('the drill service only switches the drill off; use the drill '
+                                              'action to drill (bounded, with a heartbeat)')
+                if c.backend is None:
                     raise CommandRefusedError('bridge is not configured: no backend')
-                c.backend.set_drill(request.data, c.interlocks.drill_limits() if request.data else None)
+                c.backend.set_drill(False)
+                if c.drilling:
+                    c.take_motion('drill switched off by the drill service')
             except (CommandRefusedError, BackendError) as exc:
                 return self._refuse(response, 'drill', exc)
-        response.success, response.message = True, f'drill {"on" if request.data else "off"}'
+        response.success, response.message = True, 'drill off'
         return response
 
     def _on_stop_all(self, request, response):
@@ -128,7 +132,8 @@ class CommandInterfaces:
         if not all(state.joints.referenced):
             success, message = self._reference()
         if success:
-            success, message = self._motion.run(tuple(ak.HOME_Q), 1.0, 0.0, None)
+            moved = self._motion.run(tuple(ak.HOME_Q), 1.0, 0.0, None)
+            success, message = moved.success, moved.message
         if remaining:
             success = False
             message = f'{message}; faults still latched: {", ".join(str(f) for f in remaining)}'
@@ -165,6 +170,11 @@ class CommandInterfaces:
         response.success, response.message = True, message
         return response
 
+    def _stamp(self, t: float):
+        """A ROS stamp of backend time ``t`` (``Backend.stamp_s``)."""
+        backend = self._control.backend
+        return to_stamp(backend.stamp_s(t) if backend is not None else t)
+
     def _log_outcome(self, what: str, success: bool, message: str) -> None:
         # rclpy wants one severity per call site, hence two calls.
         if success:
@@ -193,7 +203,8 @@ class CommandInterfaces:
             with self._heartbeat_lock:
                 self._heartbeats.pop(key, None)
         result = Drill.Result(success=outcome.success, message=outcome.message, drill_time=outcome.drill_time_s,
-                              feed_at_end=outcome.feed_at_end, peak_clamp_force=outcome.peak_clamp_force_n)
+                              feed_at_end=outcome.feed_at_end, peak_clamp_force=outcome.peak_clamp_force_n,
+                              error_code=int(outcome.error), inhibit=outcome.inhibit)
         if goal_handle.is_cancel_requested:
             goal_handle.canceled()
         elif outcome.success:
@@ -207,39 +218,38 @@ class CommandInterfaces:
     def _execute_move(self, goal_handle):
         """Run one move_to goal (phases, guarded press, feedback, cancel)."""
         goal = goal_handle.request
-        result = MoveTo.Result()
         c = self._control
         try:
             with c.lock:
                 state = c.require_active()
                 target = _goal_target(goal, state, c.interlocks.config.limits, self._geometry())
         except (CommandRefusedError, ValueError) as exc:
-            return self._finish(goal_handle, result, False, f'move_to refused: {exc}')
-        success, message = self._motion.run(target, goal.speed_scale, goal.stop_at_clamp_force,
-                                            _MoveRequester(goal_handle), goal.min_travel_z)
-        return self._finish(goal_handle, result, success, message)
+            return self._finish(goal_handle, MoveOutcome(refusal_code(exc), f'move_to refused: {exc}'))
+        outcome = self._motion.run(target, goal.speed_scale, goal.stop_at_clamp_force,
+                                   _MoveRequester(goal_handle, self._stamp), goal.min_travel_z)
+        return self._finish(goal_handle, outcome)
 
-    def _finish(self, goal_handle, result, success: bool, message: str):
+    def _finish(self, goal_handle, outcome: MoveOutcome):
+        result = MoveTo.Result(success=outcome.success, message=outcome.message, error_code=int(outcome.error))
         state = self._control.state
         if state is not None:
-            result.final_state = joint_vector_to_state(state.joints.position, to_stamp(state.joints.stamp_s))
+            result.final_state = joint_vector_to_state(state.joints.position, self._stamp(state.joints.stamp_s))
             result.clamp_force = state.load_cell.force_n
-        result.success, result.message = success, message
         if goal_handle.is_cancel_requested:
             goal_handle.canceled()
-        elif success:
+        elif outcome.success:
             goal_handle.succeed()
         else:
             goal_handle.abort()
-        self._log_outcome('move_to', success, message)
+        self._log_outcome('move_to', outcome.success, outcome.message)
         return result
 
 
 class _MoveRequester:
     """A move_to goal handle as the motion executor's requester (cancel flag, feedback)."""
 
-    def __init__(self, goal_handle):
-        self._goal_handle = goal_handle
+    def __init__(self, goal_handle, stamp):
+        self._goal_handle, self._stamp = goal_handle, stamp
 
     @property
     def is_cancel_requested(self) -> bool:
@@ -247,7 +257,7 @@ class _MoveRequester:
 
     def publish_feedback(self, state: MachineState, remaining: float) -> None:
         self._goal_handle.publish_feedback(MoveTo.Feedback(
-            current=joint_vector_to_state(state.joints.position, to_stamp(state.joints.stamp_s),
+            current=joint_vector_to_state(state.joints.position, self._stamp(state.joints.stamp_s),
                                           state.joints.velocity),
             remaining=remaining, clamp_force=state.load_cell.force_n))
 
@@ -281,17 +291,17 @@ def _goal_target(goal, state: MachineState, limits: ak.JointLimits, geometry: ak
         try:
             return tuple(float(v) for v in ak.ipk(pose_to_matrix(goal.tcp_target), limits, geometry))
         except ak.UnreachablePoseError as exc:
-            raise CommandRefusedError(f'tcp_target unreachable: {exc}') from None
+            raise LimitRefusedError(f'tcp_target unreachable: {exc}') from None
     if goal.mode != MoveTo.Goal.JOINT:
-        raise CommandRefusedError(f'mode: expected JOINT (0) or CARTESIAN (1), got {goal.mode}')
+        raise InvalidCommandError(f'mode: expected JOINT (0) or CARTESIAN (1), got {goal.mode}')
     names, positions = list(goal.joint_target.name), list(goal.joint_target.position)
     if not names:
         names = list(JOINT_NAMES) if len(positions) == len(JOINT_NAMES) else names
     if len(names) != len(positions) or not names:
-        raise CommandRefusedError(f'joint_target: expected one position per name (or 5 unnamed), '
+        raise InvalidCommandError(f'joint_target: expected one position per name (or 5 unnamed), '
                                   f'got {len(names)} names and {len(positions)} positions')
     for name, value in zip(names, positions):
         if name not in JOINT_NAMES:
-            raise CommandRefusedError(f'joint_target: unknown joint {name!r}; expected some of {JOINT_NAMES}')
+            raise InvalidCommandError(f'joint_target: unknown joint {name!r}; expected some of {JOINT_NAMES}')
         current[JOINT_NAMES.index(name)] = float(value)
     return tuple(current)

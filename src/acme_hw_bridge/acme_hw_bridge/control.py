@@ -8,15 +8,21 @@ hand the state to the publishers, wake whoever waits for a tick.
 
 The safe reaction (:meth:`ControlLoop.make_safe`) is the one every cancel, fault, stop and exit
 path uses: end the running motion, drill off, brake X-Y and tilts, and once they have braked
-(or after :data:`BRAKE_TIMEOUT_S`) retract Z while the rest holds.
+(or after :data:`BRAKE_TIMEOUT_S`) retract Z while the rest holds. It persists until measured:
+every tick repeats the drill off and the Z retraction (a link that was lost, a board that restarted
+get them again on reconnect) until the machine reports the valve closed and Z retracted, and only
+then is "Z retracted" logged; a newer motion command ends it.
 """
 from __future__ import annotations
 
+import math
 import threading
 import time
 from collections.abc import Callable
 
-from .backend import Backend, BackendError, Fault, ForceSample, MachineState, MotionLimits
+from dataclasses import dataclass
+
+from .backend import Backend, BackendError, Fault, ForceSample, JointGoal, MachineState, MotionLimits, Subsystem
 from .interlocks import CommandRefusedError, Interlocks
 
 __all__ = ['ControlLoop', 'BRAKED_VELOCITY', 'BRAKE_TIMEOUT_S']
@@ -26,6 +32,16 @@ BRAKE_TIMEOUT_S = 0.5           # s of backend time to wait for the brake before
 
 #: publish(state, force_samples, now_s), called by every tick with the lock held.
 PublishFn = Callable[[MachineState, list[ForceSample], float], None]
+
+
+@dataclass
+class _SafeReaction:
+    """A safe reaction under way: why, since when (backend s), its Z retraction once braked."""
+
+    reason: str
+    since_s: float
+    retraction: JointGoal | None = None
+    undelivered: bool = False      # a command failed (link down): logged once, repeated every tick
 
 
 class ControlLoop:
@@ -61,7 +77,8 @@ class ControlLoop:
         self.press_token: int | None = None   # motion_token of the motion whose guarded press runs
         self.motion_limits: MotionLimits | None = None   # effective limits (set at configure)
         self.abort_reason = ''
-        self._brake_since_s: float | None = None
+        self.abort_fault: Fault | None = None   # the fault that ended the running motion, if one did
+        self._reaction: _SafeReaction | None = None
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
 
@@ -72,6 +89,7 @@ class ControlLoop:
             self.backend, self.interlocks, self.motion_limits = backend, interlocks, motion_limits
             self.last_reaction = 'none'
             self.backend_dead = False
+            self._reaction = None
 
     def detach(self) -> Backend | None:
         """Stop the loop and give the backend back (to be closed by the caller); None if there was none."""
@@ -155,7 +173,7 @@ class ControlLoop:
             self.state, self.now_s = state, now
             for fault in interlocks.update(state, samples, now):
                 self._react_to_fault(fault)
-            self._finish_brake(state, now)
+            self._drive_reaction(state, now)
             publish(state, samples, now)
             self._tick_done.notify_all()
         return True
@@ -171,47 +189,81 @@ class ControlLoop:
 
     def _react_to_fault(self, fault: Fault) -> None:
         reaction = self.make_safe(f'fault {fault}')
+        self.abort_fault = fault
         self.last_reaction = f'{fault}: {reaction}'
         self.logger.error(f'FAULT {fault}: {fault.message} -> {reaction}')
 
     # ---------------------------------------------------------------- safe reaction
     def take_motion(self, reason: str) -> int:
-        """End the running motion (it reports ``reason``); the token of the next one (lock held)."""
+        """End the running motion (it reports ``reason``) and any safe reaction still under way: a newer
+        command takes over; the token of the next one (lock held)."""
         self.abort_reason = reason
+        self.abort_fault = None
+        self._reaction = None
         self.motion_token += 1
         return self.motion_token
 
+    @property
+    def reacting(self) -> bool:
+        """Whether a safe reaction is under way (drill off and Z retraction not yet measured)."""
+        return self._reaction is not None
+
     def make_safe(self, reason: str) -> str:
-        """Drill off, end the running goal, brake, then retract Z (lock held); say what was done."""
+        """Drill off, end the running goal, brake, then retract Z (lock held); say what was done.
+
+        Repeated every tick until measured (see the module docstring); "Z retracted" is logged then.
+        """
         self.take_motion(reason)
         backend = self.backend
         if backend is None:
             return 'no backend'
+        self._reaction = _SafeReaction(reason, self.now_s)
         try:
             backend.set_drill(False)
             backend.stop_motion()
         except BackendError as exc:
-            self.logger.error(f'{reason}: commands not delivered ({exc}); the devices\' watchdogs '
-                               'turn the drill off and retract Z')
-            reaction = 'drill off and Z retraction left to the device watchdogs (no communication)'
+            self._reaction.undelivered = True
+            self.logger.error(f'{reason}: commands not delivered ({exc}); the devices\' watchdogs turn the drill '
+                              'off and retract Z; repeated until the machine reports it done')
+            reaction = 'drill off and Z retraction pending (no communication: the device watchdogs act meanwhile)'
         else:
-            self._brake_since_s = self.now_s
-            reaction = 'drill off, Z retracted (vacuum kept on)'
+            reaction = 'drill off, Z retracting (vacuum kept on)'
         self.abort_reason = f'{reason}: {reaction}'
         return reaction
 
-    def _finish_brake(self, state: MachineState, now: float) -> None:
-        """Once the servos have braked (or after a timeout), retract Z and hold the rest."""
-        if self._brake_since_s is None:
+    def is_safe(self, state: MachineState) -> bool:
+        """Measured: the drill valve closed and Z retracted, on fresh samples."""
+        c = self.interlocks.config
+        fresh = not (state.is_stale(Subsystem.TOOL) or state.is_stale(Subsystem.Z_ACTUATORS))
+        return fresh and not state.tool.drill_on and not state.tool.valve_open and \
+            state.joints.position[0] >= c.limits.d1_max_m - c.retracted_clearance_m
+
+    def _drive_reaction(self, state: MachineState, now: float) -> None:
+        """Repeat the safe reaction until measured: drill off; once the servos have braked (or after a
+        timeout) Z retracted with the rest held."""
+        r = self._reaction
+        if r is None:
             return
-        braked = all(abs(v) < BRAKED_VELOCITY for v in state.joints.velocity[1:])
-        if not braked and now - self._brake_since_s < BRAKE_TIMEOUT_S:
+        if r.retraction is not None and self.is_safe(state):
+            self._reaction = None
+            done = f'drill off, Z retracted (measured d1 {state.joints.position[0]:.4f} m; vacuum kept on)'
+            self.last_reaction = f'{r.reason}: {done}'
+            self.logger.info(self.last_reaction)
             return
-        self._brake_since_s = None
         try:
-            self.backend.command_joints(self.interlocks.safe_reaction(state))
+            self.backend.set_drill(False)
+            if r.retraction is None:
+                braked = all(abs(v) < BRAKED_VELOCITY for v in state.joints.velocity[1:])
+                if not braked and now - r.since_s < BRAKE_TIMEOUT_S or \
+                        not all(math.isfinite(q) for q in state.joints.position):
+                    return
+                r.retraction = self.interlocks.safe_reaction(state)
+            self.backend.command_joints(r.retraction)
         except (BackendError, ValueError) as exc:
-            self.logger.error(f'Z retraction not delivered: {exc}')
+            if not r.undelivered:
+                r.undelivered = True
+                self.logger.error(f'{r.reason}: drill off / Z retraction not delivered ({exc}); repeated until '
+                                  'the machine reports it done')
 
     def retract_for_exit(self, reason: str, timeout_s: float) -> str:
         """With the loop stopped: make safe and drive the brake and Z retraction here, up to ``timeout_s`` wall s."""
@@ -227,9 +279,9 @@ class ControlLoop:
                 except BackendError:
                     break
                 self.backend.feed_watchdog()
-                self._finish_brake(state, now)
-                if self._brake_since_s is None and state.joints.position[0] >= \
-                        self.interlocks.config.limits.d1_max_m - 1e-4:
+                self._drive_reaction(state, now)
+                if self._reaction is None:
+                    reaction = 'drill off, Z retracted (measured)'
                     break
             time.sleep(0.01)
         return reaction

@@ -2,26 +2,47 @@
 
 One drill at a time, started only with every axis standing still and no motion goal running, and
 through the drill interlocks (``Interlocks.check_drill``); the command carries its bounds to the
-device (``DrillLimits``: the board turns the drill off by itself after the on-time limit). It ends
-with the drill off: after its time (or at the feed-stroke end sensor, once the time has passed),
-on cancel, on a fault or ``stop_all`` (the safe reaction), when its requester goes silent (a
-client that crashed: no heartbeat for ``drill_requester_timeout_s``), or at its timeout. A motion
-command is refused while it runs.
+device (``DrillLimits``: the board turns the drill off by itself after the on-time limit).
+
+What counts is the drill valve as the board reports it (``ToolSample.valve_open``), never the
+command: the on-time runs from the first sample showing the valve open. A valve not open within
+``interlocks.drill_valve_open_timeout_s`` fails ``VALVE_NOT_OPENED`` and a valve the board closes
+before the requested time ``VALVE_CLOSED_EARLY``, both naming the board's reason
+(``DrillOutcome.inhibit``). A drill succeeds only with a measured on-time of at least the requested
+one (and, with ``until_feed_end``, the feed-stroke end reached). It ends with the drill off in every
+case: on cancel, on a fault, ``stop_all`` or the ``drill`` service switching it off (the safe
+reaction: ``STOPPED``), when its requester goes silent (a client that crashed: no heartbeat for
+``drill_requester_timeout_s``), or at its timeout. A motion command is refused while it runs.
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Protocol
 
 from .backend import BackendError, Fault, FaultCode, MachineState, Subsystem
 from .control import ControlLoop
 from .interlocks import CommandRefusedError
+from .io_board_firmware import (INHIBIT_AIR, INHIBIT_CLAMP, INHIBIT_FAULT, INHIBIT_NONE, INHIBIT_NOT_COMMANDED,
+                                INHIBIT_VACUUM, INHIBIT_Z_MOVING)
+from .outcomes import DrillError, DrillOutcome
 
-__all__ = ['DrillExecutor', 'DrillRequester', 'DrillOutcome']
+__all__ = ['DrillExecutor', 'DrillRequester', 'DrillOutcome', 'inhibit_name']
 
 _STILL_VELOCITY = 1e-4        # m/s, rad/s: a joint slower than this stands still
 _DRILL_OFF_WAIT_S = 1.0       # s of backend time for the machine to report the drill off
 _JOINT_LABELS = ('acme_z', 'acme_corexy_a', 'acme_corexy_b', 'acme_tilt_b', 'acme_tilt_a')
+_INHIBIT_NAMES = {INHIBIT_NONE: 'none', INHIBIT_NOT_COMMANDED: 'not commanded', INHIBIT_FAULT: 'board fault',
+                  INHIBIT_CLAMP: 'clamp force', INHIBIT_VACUUM: 'cup vacuum', INHIBIT_AIR: 'air pressure',
+                  INHIBIT_Z_MOVING: 'Z moving'}
+# A board fault that closed the valve, as the inhibit reason it stands for.
+_FAULT_INHIBITS = ((FaultCode.AIR_PRESSURE, INHIBIT_AIR), (FaultCode.CLAMP_LOST, INHIBIT_CLAMP),
+                   (FaultCode.VACUUM_LOST, INHIBIT_VACUUM))
+
+
+def inhibit_name(inhibit: int) -> str:
+    """The board's inhibit reason (``ToolState.INHIBIT_*``) in words."""
+    return _INHIBIT_NAMES.get(inhibit, f'inhibit {inhibit}')
 
 
 class DrillRequester(Protocol):
@@ -37,15 +58,6 @@ class DrillRequester(Protocol):
 
     def publish_feedback(self, state: MachineState, elapsed_s: float) -> None:
         ...
-
-
-class DrillOutcome:
-    """How a drill ended: success, message, on-time (s), feed end reached, peak clamp force (N)."""
-
-    def __init__(self, success: bool, message: str, drill_time_s: float = 0.0, feed_at_end: bool = False,
-                 peak_clamp_force_n: float = 0.0):
-        self.success, self.message = success, message
-        self.drill_time_s, self.feed_at_end, self.peak_clamp_force_n = drill_time_s, feed_at_end, peak_clamp_force_n
 
 
 class DrillExecutor:
@@ -65,96 +77,144 @@ class DrillExecutor:
         self._feedback_period_s = feedback_period_s
         self._is_running = is_running
 
-    def check_can_start(self, state: MachineState) -> None:
-        """Refuse (CommandRefusedError) while drilling, while a motion goal runs or an axis moves, or by
-        the drill interlocks (lock held)."""
+    def _refusal(self, state: MachineState) -> DrillOutcome | None:
+        """Why the drill may not start now (lock held): drilling, a motion goal, a moving axis, the interlocks."""
         c = self._control
         if c.drilling:
-            raise CommandRefusedError('a drill goal is already running')
+            return DrillOutcome(DrillError.BUSY, 'drill refused: a drill goal is already running')
         if c.motions_running:
-            raise CommandRefusedError('a motion goal is running (move_to or home): no drilling while moving')
+            return DrillOutcome(DrillError.BUSY, 'drill refused: a motion goal is running (move_to or home): '
+                                                 'no drilling while moving')
         moving = [name for name, v in zip(_JOINT_LABELS, state.joints.velocity) if abs(v) > _STILL_VELOCITY]
         if moving:
-            raise CommandRefusedError(f'axes moving ({", ".join(moving)}): the drill starts only with every axis still')
-        c.interlocks.check_drill(state, True)
+            return DrillOutcome(DrillError.BUSY, f'drill refused: axes moving ({", ".join(moving)}): the drill '
+                                                 'starts only with every axis still')
+        try:
+            c.interlocks.check_drill(state, True)
+        except CommandRefusedError as exc:
+            return DrillOutcome(DrillError.INTERLOCK, str(exc))
+        return None
 
     def run(self, duration_s: float, until_feed_end: bool, timeout_s: float,
             requester: DrillRequester) -> DrillOutcome:
         """Drill (see the module docstring); returns how it ended, the drill off in every case."""
         c = self._control
-        max_on_s = c.interlocks.config.drill_max_on_s
-        if not (duration_s >= 0.0 and timeout_s >= 0.0):
-            return DrillOutcome(False, f'drill refused: duration and timeout expected >= 0 s, got {duration_s}, '
-                                       f'{timeout_s}')
+        max_on_s = c.interlocks.config.drill_max_on_s if c.interlocks is not None else 0.0
+        if not (math.isfinite(duration_s) and math.isfinite(timeout_s) and duration_s >= 0.0 and timeout_s >= 0.0):
+            return DrillOutcome(DrillError.INVALID, f'drill refused: duration and timeout expected finite and '
+                                                    f'>= 0 s, got {duration_s}, {timeout_s}')
         limit_s = min(timeout_s or max_on_s, max_on_s)
         if duration_s > limit_s:
-            return DrillOutcome(False, f'drill refused: duration {duration_s:g} s above the limit {limit_s:g} s '
-                                       '(timeout, interlocks.drill_max_on_s)')
+            return DrillOutcome(DrillError.INVALID, f'drill refused: duration {duration_s:g} s above the limit '
+                                                    f'{limit_s:g} s (timeout, interlocks.drill_max_on_s)')
         with c.lock:
             try:
                 state = c.require_active()
-                self.check_can_start(state)
+            except CommandRefusedError as exc:
+                return DrillOutcome(DrillError.INTERLOCK, f'drill refused: {exc}')
+            refusal = self._refusal(state)
+            if refusal is not None:
+                return refusal
+            try:
                 token = c.take_motion('drill started')
                 c.backend.set_drill(True, c.interlocks.drill_limits(limit_s))
-            except (CommandRefusedError, BackendError) as exc:
-                return DrillOutcome(False, f'drill refused: {exc}')
+            except BackendError as exc:
+                return DrillOutcome(DrillError.INTERLOCK, f'drill refused: {exc}')
             c.drilling = True
-            on_s = c.now_s
+            commanded_s = c.now_s
         try:
-            return self._watch(token, on_s, duration_s, until_feed_end, limit_s, requester)
+            return self._watch(token, commanded_s, duration_s, until_feed_end, limit_s, requester)
         finally:
             with c.lock:
                 c.drilling = False
 
-    def _watch(self, token, on_s, duration_s, until_feed_end, limit_s, requester) -> DrillOutcome:
+    def _watch(self, token, commanded_s, duration_s, until_feed_end, limit_s, requester) -> DrillOutcome:
         c = self._control
-        silent_limit_s = c.interlocks.config.drill_requester_timeout_s
-        peak, next_feedback_s = 0.0, on_s
+        config = c.interlocks.config
+        silent_limit_s, open_timeout_s = config.drill_requester_timeout_s, config.drill_valve_open_timeout_s
+        peak, next_feedback_s = 0.0, commanded_s
+        opened_s: float | None = None      # stamp of the first sample showing the valve open
+        on_s = 0.0                         # measured on-time
+        state = c.state
         while self._is_running():
             state = c.wait_for_tick(0.5)
             with c.lock:
+                def ended(error, message, inhibit=0, off=True):
+                    """End here; ``off``: the safe reaction (drill off, Z retracted) first."""
+                    reaction = f': {c.make_safe(message)}' if off else ''
+                    return DrillOutcome(error, f'{message}{reaction}', on_s, tool.feed_at_end, peak, inhibit)
                 if state is None or c.backend is None:
-                    return DrillOutcome(False, 'ended: backend closed')
-                now = c.now_s
-                elapsed = now - on_s
+                    return DrillOutcome(DrillError.STOPPED, 'ended: backend closed', on_s, False, peak)
+                now, tool = c.now_s, state.tool
                 peak = max(peak, state.load_cell.force_n)
-
-                def ended(success, message):
-                    return DrillOutcome(success, message, elapsed, state.tool.feed_at_end, peak)
+                if tool.valve_open:
+                    opened_s = tool.stamp_s if opened_s is None else opened_s
+                    on_s = max(on_s, tool.stamp_s - opened_s)
+                elif opened_s is not None and (_closed_by_board(tool.inhibit) or token == c.motion_token):
+                    # Closed before the drill was done, and not because the host switched it off.
+                    inhibit = _reason(state)
+                    return ended(DrillError.VALVE_CLOSED_EARLY, f'valve closed by the board ({inhibit_name(inhibit)}) '
+                                 f'after {on_s:.2f} s of {duration_s:g} s', inhibit)
                 if token != c.motion_token:
-                    return ended(False, f'ended: {c.abort_reason}')
+                    return ended(DrillError.STOPPED, f'ended: {c.abort_reason}', off=False)
                 if requester.is_cancel_requested:
-                    return ended(False, f'canceled: {c.make_safe("drill canceled")}')
+                    return ended(DrillError.CANCELED, 'drill canceled')
                 silent_s = requester.silent_for_s()
                 if silent_s > silent_limit_s:
                     # Latched: the hole is partly drilled and nobody may be listening; home clears it.
                     c.interlocks.latch(Fault(FaultCode.DRILL_REQUESTER_LOST, Subsystem.TOOL, 'drill',
                                              f'drill requester silent for {silent_s:.2f} s while drilling', now))
-                    reaction = c.make_safe('drill requester silent')
-                    c.logger.error(f'drill requester silent for {silent_s:.2f} s: {reaction}')
-                    return ended(False, f'requester silent for {silent_s:.2f} s '
-                                        f'(drill_requester_timeout_s {silent_limit_s:g} s): {reaction}')
+                    outcome = ended(DrillError.REQUESTER_LOST, f'requester silent for {silent_s:.2f} s '
+                                    f'(drill_requester_timeout_s {silent_limit_s:g} s)')
+                    c.logger.error(outcome.message)
+                    return outcome
                 if not c.active:
-                    return ended(False, 'ended: bridge deactivated')
-                if elapsed >= duration_s and (not until_feed_end or state.tool.feed_at_end):
+                    return ended(DrillError.STOPPED, 'ended: bridge deactivated')
+                if opened_s is None and now - commanded_s > open_timeout_s:
+                    inhibit = _reason(state)
+                    return ended(DrillError.VALVE_NOT_OPENED, f'valve not opened by the board within '
+                                 f'{open_timeout_s:g} s ({inhibit_name(inhibit)})', inhibit)
+                if opened_s is not None and on_s >= duration_s and (not until_feed_end or tool.feed_at_end):
                     c.backend.set_drill(False)
                     how = 'feed-stroke end reached' if until_feed_end else 'drill time done'
-                    at_end = state.tool.feed_at_end
                     break
-                if elapsed > limit_s:
-                    return ended(False, f'timed out after {elapsed:.1f} s without the feed-stroke end: '
-                                        f'{c.make_safe("drill timed out")}')
+                if now - commanded_s > limit_s:
+                    error = DrillError.FEED_END_NOT_REACHED if until_feed_end and opened_s is not None \
+                        else DrillError.VALVE_NOT_OPENED
+                    return ended(error, f'timed out after {now - commanded_s:.1f} s, on {on_s:.2f} s, without '
+                                 'the feed-stroke end', _reason(state) if opened_s is None else 0)
             if now >= next_feedback_s:
                 next_feedback_s = now + self._feedback_period_s()
-                requester.publish_feedback(state, elapsed)
+                requester.publish_feedback(state, on_s)
         else:
-            return DrillOutcome(False, 'ended: ROS shut down')
-        # Z may move once the machine itself reports the drill off.
+            with c.lock:
+                reaction = c.make_safe('ROS shut down')
+            return DrillOutcome(DrillError.STOPPED, f'ended: ROS shut down: {reaction}', on_s, False, peak)
+        # Z may move once the machine itself reports the valve closed.
+        at_end = state.tool.feed_at_end
         deadline = now + _DRILL_OFF_WAIT_S
-        while state.tool.drill_on and c.now_s < deadline and self._is_running():
+        while state.tool.valve_open and c.now_s < deadline and self._is_running():
             state = c.wait_for_tick(0.5) or state
-        if state.tool.drill_on:
-            return DrillOutcome(False, f'{how}, but the drill still reads on after {_DRILL_OFF_WAIT_S:g} s',
-                                elapsed, at_end, peak)
-        return DrillOutcome(True, f'{how}: drilled {elapsed:.2f} s, peak clamp force {peak:.0f} N, drill off',
-                            elapsed, at_end, peak)
+        if state.tool.valve_open:
+            with c.lock:
+                reaction = c.make_safe('drill still on')
+            return DrillOutcome(DrillError.STOPPED, f'{how}, but the valve still reads open after '
+                                f'{_DRILL_OFF_WAIT_S:g} s: {reaction}', on_s, at_end, peak)
+        return DrillOutcome(DrillError.NONE, f'{how}: drilled {on_s:.2f} s (valve measured open), peak clamp force '
+                            f'{peak:.0f} N, drill off', on_s, at_end, peak)
+
+
+def _closed_by_board(inhibit: int) -> bool:
+    """The board closed (or keeps closed) a commanded valve, rather than the host switching it off."""
+    return inhibit not in (INHIBIT_NONE, INHIBIT_NOT_COMMANDED)
+
+
+def _reason(state: MachineState) -> int:
+    """The board's reason the valve is closed; a board fault named by what it stands for (air, clamp, vacuum)."""
+    inhibit = state.tool.inhibit
+    if inhibit == INHIBIT_FAULT:
+        codes = {f.code for f in state.faults}
+        for code, reason in _FAULT_INHIBITS:
+            if code in codes:
+                return reason
+    return inhibit

@@ -40,10 +40,12 @@ import numpy as np
 
 import acme_kinematics as ak
 
+from . import io_board_firmware as firmware
 from .backend import (CUP_NAMES, JOINT_COUNT, DrillLimits, Fault, FaultCode, ForceSample, JointGoal,
                       MachineState, Subsystem)
 
-__all__ = ['InterlockConfig', 'Interlocks', 'CommandRefusedError', 'SubsystemHealth',
+__all__ = ['InterlockConfig', 'Interlocks', 'CommandRefusedError', 'InvalidCommandError', 'LimitRefusedError',
+           'NotReferencedError', 'STOP_FAULTS', 'SubsystemHealth',
            'HARDWARE_MAX_VELOCITY', 'synchronised_velocities']
 
 #: Hardware speed limits of (d1, LA, LB, theta4, theta5): Z 10 mm/s, CoreXY motors 62 mm/s,
@@ -56,10 +58,24 @@ _RATE_WINDOW_S = 1.0            # s of samples in the per-subsystem rate estimat
 _MIN_AUTO_LC_TIMEOUT_S = 0.15   # s: a host poll stalled by a loaded CPU is not a dead load cell
 _MOVING_VELOCITY = 1e-4         # m/s, rad/s: a servo joint faster than this is moving
 _SERVO_JOINT_LABELS = ('corexy_a', 'corexy_b', 'tilt_b', 'tilt_a')
+#: Faults of the stop inputs (e-stop, cobot safety): no motion at all while latched or present.
+STOP_FAULTS = frozenset((FaultCode.EMERGENCY_STOP, FaultCode.COBOT_STOP))
 
 
 class CommandRefusedError(ValueError):
-    """A command an interlock refuses; the message says why."""
+    """A command an interlock refuses; the message says why (the subclass, what kind of refusal)."""
+
+
+class InvalidCommandError(CommandRefusedError):
+    """A command malformed or out of its field's range (not a value of the machine)."""
+
+
+class LimitRefusedError(CommandRefusedError):
+    """A target beyond a joint limit (or a pose out of reach)."""
+
+
+class NotReferencedError(CommandRefusedError):
+    """A motion of an axis whose position is not known (home first)."""
 
 
 @dataclass(frozen=True)
@@ -119,6 +135,14 @@ class InterlockConfig:
     contact_stiffness_n_per_m : float
         Panel contact stiffness the bounded press assumes, N/m (Appendix C: 2.77e6); a stiffer
         panel overshoots in proportion.
+    drill_valve_open_timeout_s : float
+        A drill goal whose valve the board has not reported open this long after the command fails
+        (``VALVE_NOT_OPENED``, with the board's inhibit reason), s of backend time. Default 0.3 s:
+        a few board cycles and control ticks on a loaded host.
+    min_air_pressure_pa : float
+        Supply air below which the drill is refused, Pa gauge; never below the board's own minimum
+        (``io_board_firmware.AIR_MIN_PA``, 620 kPa = 90 psi), so the host never accepts what the board
+        refuses.
     """
 
     limits: ak.JointLimits = field(default_factory=ak.JointLimits)
@@ -140,6 +164,8 @@ class InterlockConfig:
     drill_requester_timeout_s: float = 0.6
     press_overshoot_fraction: float = 0.04
     contact_stiffness_n_per_m: float = 2.77e6
+    drill_valve_open_timeout_s: float = 0.3
+    min_air_pressure_pa: float = firmware.AIR_MIN_PA
 
     def __post_init__(self):
         if len(self.max_velocity) != JOINT_COUNT or not all(
@@ -149,7 +175,7 @@ class InterlockConfig:
                      'attach_threshold_pa', 'state_timeout_s', 'noise_limit_n',
                      'z_sync_tolerance_m', 'retracted_clearance_m', 'drill_max_on_s',
                      'xy_clearance_m', 'drill_requester_timeout_s', 'press_overshoot_fraction',
-                     'contact_stiffness_n_per_m'):
+                     'contact_stiffness_n_per_m', 'drill_valve_open_timeout_s', 'min_air_pressure_pa'):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
                 raise ValueError(f'{name}: expected a finite value > 0, got {value!r}')
@@ -394,11 +420,11 @@ class Interlocks:
         c = self.config
         target = tuple(float(v) for v in target)
         if len(target) != JOINT_COUNT or not all(math.isfinite(v) for v in target):
-            raise CommandRefusedError(f'target: expected {JOINT_COUNT} finite joint values, got {target}')
+            raise InvalidCommandError(f'target: expected {JOINT_COUNT} finite joint values, got {target}')
         if not (math.isfinite(speed_scale) and 0.0 <= speed_scale <= 1.0):
-            raise CommandRefusedError(f'speed_scale: expected a fraction in (0, 1] (0 = 1), got {speed_scale}')
+            raise InvalidCommandError(f'speed_scale: expected a fraction in (0, 1] (0 = 1), got {speed_scale}')
         if not (math.isfinite(stop_at_clamp_force_n) and 0.0 <= stop_at_clamp_force_n <= c.max_clamp_force_n):
-            raise CommandRefusedError(f'stop_at_clamp_force_n: expected 0..{c.max_clamp_force_n:.0f} N '
+            raise InvalidCommandError(f'stop_at_clamp_force_n: expected 0..{c.max_clamp_force_n:.0f} N '
                                       f'(max_clamp_force_n), got {stop_at_clamp_force_n}')
         self._check_limits(target)
         current = state.joints.position
@@ -406,6 +432,7 @@ class Interlocks:
         lowers_z = target[0] < current[0] - _POSITION_TOLERANCE
         if state.tool.drill_on:
             raise CommandRefusedError('drill is on: no motion while drilling; turn the drill off first')
+        self.check_no_stop(state)
         if any(moves[1:]) and self.nose_pressed(state):
             raise CommandRefusedError(
                 f'nose is pressed onto the panel (clamp force {state.load_cell.force_n:.0f} N, '
@@ -423,7 +450,7 @@ class Interlocks:
         lost = [name for name, moving, known in zip(('z',) + _SERVO_JOINT_LABELS, moves, state.joints.referenced)
                 if moving and not known]
         if lost:
-            raise CommandRefusedError(f'axes not referenced ({", ".join(lost)}): a servo reboot or power loss reset '
+            raise NotReferencedError(f'axes not referenced ({", ".join(lost)}): a servo reboot or power loss reset '
                                       'its turn count; home to reference them')
         scale = speed_scale or 1.0
         speeds = synchronised_velocities(current, target, [scale * v for v in c.max_velocity])
@@ -436,23 +463,46 @@ class Interlocks:
         peak = min(guard * (1.0 + c.press_overshoot_fraction), c.max_clamp_force_n)
         return JointGoal(target, speeds, guard, peak, c.contact_stiffness_n_per_m)
 
+    def check_no_stop(self, state: MachineState) -> None:
+        """Refuse any motion while a stop input (e-stop, cobot safety) is active or its fault latched."""
+        stops = sorted({f.code.value for f in state.faults if f.code in STOP_FAULTS}
+                       | {code.value for code in self._latched_codes() & STOP_FAULTS})
+        if stops:
+            raise CommandRefusedError(f'stop active ({", ".join(stops)}): no motion until the input is released '
+                                      'and home clears it')
+
     def check_drill(self, state: MachineState, on: bool) -> None:
-        """Refuse the drill unless attached, clamped on a trustworthy load cell, and fault-free."""
+        """Refuse the drill unless attached, clamped on a trustworthy load cell, air supplied and fault-free.
+
+        The thresholds are the ones the drill command carries to the board (:meth:`drill_limits`), with
+        no hysteresis, and the air minimum at least the board's: the host never accepts what the board
+        refuses.
+        """
         if not on:
             return
         if self._latched:
             raise CommandRefusedError(f'drill refused: fault latched ({self._fault_names()})')
-        attached = self.cups_attached(state)
-        if not state.vacuum.valve_open or not all(attached):
-            loose = [n for n, a in zip(CUP_NAMES, attached) if not a]
+        c = self.config
+        fresh = not self.is_stale(state, Subsystem.VACUUM, self._now_s)
+        low = [n for n, v in zip(CUP_NAMES, state.vacuum.vacuum_pa) if not (fresh and v >= c.attach_threshold_pa)]
+        if not state.vacuum.valve_open or low:
             raise CommandRefusedError(
                 f'drill refused: vacuum not attached (valve {"open" if state.vacuum.valve_open else "closed"}, '
-                f'cups below {self.config.attach_threshold_pa:.0f} Pa: {", ".join(loose) or "none"})')
+                f'cups below {c.attach_threshold_pa:.0f} Pa: {", ".join(low) or "none"})')
         if not self.load_cell_trusted(state):
             raise CommandRefusedError('drill refused: load cell stale or untrusted')
-        if state.load_cell.force_n < self.config.clamp_force_threshold_n:
+        if state.load_cell.force_n < c.clamp_force_threshold_n:
             raise CommandRefusedError(f'drill refused: clamp force {state.load_cell.force_n:.0f} N below the '
-                                      f'threshold {self.config.clamp_force_threshold_n:.0f} N')
+                                      f'threshold {c.clamp_force_threshold_n:.0f} N')
+        air_min = self.min_air_pressure_pa
+        if state.tool.air_pressure_pa < air_min:     # NaN: this backend does not measure it (the board does)
+            raise CommandRefusedError(f'drill refused: air pressure {state.tool.air_pressure_pa / 1e3:.0f} kPa '
+                                      f'below the minimum {air_min / 1e3:.0f} kPa')
+
+    @property
+    def min_air_pressure_pa(self) -> float:
+        """The air minimum of the drill: the configured one, never below the board's."""
+        return max(self.config.min_air_pressure_pa, firmware.AIR_MIN_PA)
 
     def drill_limits(self, max_on_s: float | None = None) -> DrillLimits:
         """The bounds a drill-on command carries to the device (the I/O board enforces them itself);
@@ -481,7 +531,7 @@ class Interlocks:
         for name, value, lo, hi, unit in zip(ak.LIMIT_NAMES, (d1, x, y, tb, ta), low, high,
                                              ('m', 'm', 'm', 'rad', 'rad')):
             if not lo - tol <= value <= hi + tol:
-                raise CommandRefusedError(f'joint limit: {name} = {value:.5f} {unit} outside '
+                raise LimitRefusedError(f'joint limit: {name} = {value:.5f} {unit} outside '
                                           f'[{lo:.5f}, {hi:.5f}] {unit}')
 
     def _latched_codes(self) -> set[FaultCode]:

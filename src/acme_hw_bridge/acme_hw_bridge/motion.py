@@ -14,11 +14,13 @@ from typing import Protocol
 
 import numpy as np
 
-from .backend import BackendError, JointGoal, MachineState
+from .backend import BackendError, FaultCode, JointGoal, MachineState
 from .control import ControlLoop
-from .interlocks import CommandRefusedError
+from .interlocks import CommandRefusedError, InvalidCommandError, LimitRefusedError, NotReferencedError
+from .outcomes import MoveError, MoveOutcome
 
-__all__ = ['MotionExecutor', 'MotionRequester', 'MotionTolerances', 'check_travel_height', 'move_phases']
+__all__ = ['MotionExecutor', 'MotionRequester', 'MotionTolerances', 'check_travel_height', 'move_phases',
+           'refusal_code']
 
 _STOPPED_VELOCITY = 1e-4        # m/s, rad/s: a joint slower than this has arrived
 
@@ -62,20 +64,20 @@ class MotionExecutor:
         self._is_running = is_running
 
     def run(self, target, speed_scale: float, stop_force_n: float,
-            requester: MotionRequester | None, min_travel_d1_m: float = 0.0) -> tuple[bool, str]:
-        """Drive to ``target`` in safe phases; returns (success, message).
+            requester: MotionRequester | None, min_travel_d1_m: float = 0.0) -> MoveOutcome:
+        """Drive to ``target`` in safe phases; returns how it ended.
 
         ``min_travel_d1_m`` > 0: the job's retract height; X-Y and tilt travel below it is refused.
         """
         c = self._control
         with c.lock:
             if c.drilling:
-                return False, 'move_to refused: a drill goal is running: no motion while drilling'
+                return MoveOutcome(MoveError.BUSY, 'move_to refused: a drill goal is running: no motion while drilling')
             state = c.state
             try:
                 check_travel_height(state.joints.position, target, min_travel_d1_m, self._settings().goal_tolerance_m)
             except CommandRefusedError as exc:
-                return False, f'move_to refused: {exc}'
+                return MoveOutcome(refusal_code(exc), f'move_to refused: {exc}')
             token = c.take_motion('preempted by a newer motion command')
             state = c.state
             c.motions_running += 1
@@ -96,7 +98,7 @@ class MotionExecutor:
             guard = stop_force_n if last else 0.0
             with c.lock:
                 if token != c.motion_token:
-                    return False, f'ended: {c.abort_reason}'
+                    return self._aborted()
                 try:
                     state = c.state
                     backend_goal = c.interlocks.check_move(state, phase_target, speed_scale, guard)
@@ -105,9 +107,10 @@ class MotionExecutor:
                         c.press_token = token
                 except (CommandRefusedError, BackendError, ValueError) as exc:
                     if index == 0:
-                        return False, f'move_to refused: {exc}'
-                    c.make_safe(f'phase {index + 1} refused')
-                    return False, f'phase {index + 1}/{len(phases)} refused: {exc}; drill off, Z retracted'
+                        return MoveOutcome(refusal_code(exc), f'move_to refused: {exc}')
+                    reaction = c.make_safe(f'phase {index + 1} refused')
+                    return MoveOutcome(refusal_code(exc), f'phase {index + 1}/{len(phases)} refused: {exc}; '
+                                                          f'{reaction}')
                 start_s = c.now_s
                 timeout_s = _move_duration(state.joints.position, phase_target, backend_goal.max_velocity) * 2.0 \
                     + self._settings().move_timeout_margin_s
@@ -117,16 +120,26 @@ class MotionExecutor:
             force = c.state.load_cell.force_n
         if stop_force_n > 0.0 and c.state is not None:
             state = c.state
-            if state.z_actuators.guard_stopped or state.load_cell.force_n >= stop_force_n:
-                return True, (f'clamp force {state.load_cell.force_n:.0f} N reached at '
-                              f'd1 {state.joints.position[0]:.4f} m')
-            return False, (f'Z reached d1 {state.joints.position[0]:.4f} m without the clamp force '
-                           f'{stop_force_n:.0f} N (measured {state.load_cell.force_n:.0f} N): no contact?')
-        return True, f'target reached (clamp force {force:.0f} N)'
+            force = state.load_cell.force_n
+            if state.z_actuators.guard_stopped or force >= stop_force_n:
+                return MoveOutcome(MoveError.NONE, f'clamp force {force:.0f} N reached at '
+                                                   f'd1 {state.joints.position[0]:.4f} m', force)
+            return MoveOutcome(MoveError.FORCE_NOT_REACHED,
+                               f'Z reached d1 {state.joints.position[0]:.4f} m without the clamp force '
+                               f'{stop_force_n:.0f} N (measured {force:.0f} N): no contact?', force)
+        return MoveOutcome(MoveError.NONE, f'target reached (clamp force {force:.0f} N)', force)
+
+    def _aborted(self) -> MoveOutcome:
+        """Ended by a newer command, a stop or a fault (lock held): CONTACT when contact while moving did."""
+        c = self._control
+        fault = c.abort_fault
+        error = MoveError.CONTACT if fault is not None and fault.code is FaultCode.CONTACT_WHILE_MOVING \
+            else MoveError.STOPPED
+        return MoveOutcome(error, f'ended: {c.abort_reason}')
 
     def _wait_phase(self, token: int, goal: JointGoal, start_s: float, timeout_s: float,
                     requester: MotionRequester | None):
-        """Wait for a phase to end; None when reached, else (success, message)."""
+        """Wait for a phase to end; None when reached, else how the move ended."""
         c, s = self._control, self._settings()
         tolerance = (s.goal_tolerance_m,) * 3 + (s.goal_tolerance_rad,) * 2
         next_feedback_s = start_s
@@ -134,15 +147,15 @@ class MotionExecutor:
             state = c.wait_for_tick(0.5)
             with c.lock:
                 if state is None or c.backend is None:
-                    return False, 'ended: backend closed'
+                    return MoveOutcome(MoveError.STOPPED, 'ended: backend closed')
                 if token != c.motion_token:
-                    return False, f'ended: {c.abort_reason}'
+                    return self._aborted()
                 now = c.now_s
                 if requester is not None and requester.is_cancel_requested:
                     reaction = c.make_safe('move_to canceled')
-                    return False, f'canceled: {reaction}'
+                    return MoveOutcome(MoveError.CANCELED, f'canceled: {reaction}')
                 if not c.active:
-                    return False, 'ended: bridge deactivated'
+                    return MoveOutcome(MoveError.STOPPED, 'ended: bridge deactivated')
             q, v = np.asarray(state.joints.position), np.asarray(state.joints.velocity)
             error = np.abs(np.asarray(goal.position) - q)
             if requester is not None and now >= next_feedback_s:
@@ -156,10 +169,22 @@ class MotionExecutor:
                 return None
             if now - start_s > timeout_s:
                 with c.lock:
-                    c.make_safe('move_to timed out')
-                return False, (f'timed out after {now - start_s:.1f} s (remaining {np.max(error):.4f}); '
-                               'drill off, Z retracted')
-        return False, 'ended: ROS shut down'
+                    reaction = c.make_safe('move_to timed out')
+                return MoveOutcome(MoveError.TIMEOUT, f'timed out after {now - start_s:.1f} s (remaining '
+                                                      f'{np.max(error):.4f}); {reaction}')
+        return MoveOutcome(MoveError.STOPPED, 'ended: ROS shut down')
+
+
+def refusal_code(exc: Exception) -> MoveError:
+    """The MoveTo code of a refused command: by the kind of refusal, never by its message."""
+    if isinstance(exc, InvalidCommandError):
+        return MoveError.INVALID
+    if isinstance(exc, NotReferencedError):
+        return MoveError.NOT_REFERENCED
+    if isinstance(exc, LimitRefusedError) or (isinstance(exc, ValueError) and
+                                               not isinstance(exc, CommandRefusedError)):
+        return MoveError.LIMIT       # the backend's: beyond what the hardware can do
+    return MoveError.INTERLOCK
 
 
 def move_phases(current, target) -> list[tuple[float, ...]]:

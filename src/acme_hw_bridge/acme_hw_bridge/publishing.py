@@ -32,7 +32,7 @@ from .control import ControlLoop
 from .diagnostics import diagnostic_array
 from .machine_state import MachineSummary, machine_summary
 from .settings import BridgeSettings
-from .stamps import to_header, to_stamp
+from .stamps import Stamper, to_stamp
 
 __all__ = ['StatePublishers']
 
@@ -70,6 +70,7 @@ class StatePublishers:
             self._publishers.append(self._clock_pub)
             self.time_factor = backend.config.real_time_factor
         self.publish_stamps = {'joint_states': deque(maxlen=200), 'clamp_force': deque(maxlen=200)}
+        self._stamps = Stamper(backend)
         start = backend.now_s()
         self._next_js_s = self._next_status_s = start
         self._next_clock_wall_s = time.monotonic()
@@ -109,7 +110,7 @@ class StatePublishers:
             self._publish_joints(state)
         for sample in samples:
             self._force_pub.publish(ClampForce(
-                header=to_header(sample.stamp_s), force=sample.force_n,
+                header=self._stamps.header(sample.stamp_s), force=sample.force_n,
                 threshold=il.config.clamp_force_threshold_n,
                 above_threshold=il.clamp_above_threshold(state) and sample.force_n >= il.config.clamp_force_threshold_n,
                 sample_rate=sample.sample_rate_hz, stale=False))
@@ -119,7 +120,9 @@ class StatePublishers:
             self._publish_status(state, now)
         if now >= self._next_diag_s:
             self._next_diag_s = max(self._next_diag_s + s.diagnostics_period_s, now)
-            self._diag_pub.publish(diagnostic_array(self._control, s.backend, state, now, self.publish_stamps))
+            diagnostics = diagnostic_array(self._control, s.backend, state, now, self.publish_stamps)
+            diagnostics.header = self._stamps.header(now)
+            self._diag_pub.publish(diagnostics)
         summary = machine_summary(self._control, state)
         if summary != self._machine_summary or now >= self._next_machine_s:
             self._machine_summary = summary
@@ -128,7 +131,7 @@ class StatePublishers:
 
     def _publish_joints(self, state: MachineState) -> None:
         joints = state.joints
-        stamp = to_stamp(joints.stamp_s)
+        stamp = self._stamps.stamp(joints.stamp_s)
         self._motor_pub.publish(joint_vector_to_state(joints.position, stamp, joints.velocity, joints.effort))
         self._js_pub.publish(axis_joint_state(joints.position, stamp, joints.velocity, joints.effort))
         if joints.position != self._tcp_cache[0]:    # at rest the pose need not be computed again
@@ -142,27 +145,28 @@ class StatePublishers:
         il = self._control.interlocks
         lc = state.load_cell
         if il.is_stale(state, Subsystem.LOAD_CELL, now):
-            self._force_pub.publish(ClampForce(header=to_header(lc.stamp_s), force=lc.force_n,
+            self._force_pub.publish(ClampForce(header=self._stamps.header(lc.stamp_s), force=lc.force_n,
                                                threshold=il.config.clamp_force_threshold_n,
                                                above_threshold=False, sample_rate=lc.sample_rate_hz, stale=True))
         vac = state.vacuum
         attached = il.cups_attached(state)
         self._vacuum_pub.publish(VacuumState(
-            header=to_header(vac.stamp_s), cup_names=list(vac.cup_names), vacuum=list(vac.vacuum_pa),
+            header=self._stamps.header(vac.stamp_s), cup_names=list(vac.cup_names), vacuum=list(vac.vacuum_pa),
             attached=list(attached), attach_threshold=il.config.attach_threshold_pa,
             valve_open=vac.valve_open, all_attached=all(attached),
             stale=il.is_stale(state, Subsystem.VACUUM, now)))
         tool = state.tool
         self._tool_pub.publish(ToolState(
-            header=to_header(tool.stamp_s), drill_on=tool.drill_on, drill_feed=tool.feed_m,
+            header=self._stamps.header(tool.stamp_s), drill_on=tool.drill_on, drill_feed=tool.feed_m,
             feed_at_end=tool.feed_at_end, nose_pressed=il.nose_pressed(state),
             z_synchronised=state.z_actuators.sync_error_m <= il.config.z_sync_tolerance_m,
             z_sync_error=state.z_actuators.sync_error_m, normality_error=tool.normality_error_rad,
-            fault='; '.join(str(f) for f in il.active_faults)))
+            fault='; '.join(str(f) for f in il.active_faults), drill_valve_open=tool.valve_open,
+            drill_inhibit=tool.inhibit, air_pressure=tool.air_pressure_pa))
 
     def _publish_machine_state(self, summary: MachineSummary, now: float) -> None:
         self._machine_pub.publish(MachineStateMsg(
-            header=to_header(now), mode=summary.mode.value, mode_name=summary.mode.label, active=summary.active,
+            header=self._stamps.header(now), mode=summary.mode.value, mode_name=summary.mode.label, active=summary.active,
             referenced=summary.referenced, joint_names=list(JOINT_NAMES),
             joint_referenced=list(summary.joint_referenced), max_velocity=list(summary.max_velocity),
             max_acceleration=list(summary.max_acceleration), faults=[code for code, _ in summary.faults],

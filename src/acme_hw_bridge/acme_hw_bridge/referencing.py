@@ -13,6 +13,7 @@ import acme_kinematics as ak
 
 from .backend import BackendError
 from .control import ControlLoop
+from .interlocks import CommandRefusedError
 
 __all__ = ['REFERENCING_TIMEOUT_S', 'run_referencing', 'retract_z', 'move_home']
 
@@ -26,27 +27,45 @@ def run_referencing(control: ControlLoop, retract: Callable[[], tuple[bool, str]
                     keep_going: Callable[[], bool]) -> tuple[bool, str]:
     """``retract()`` Z, then the backend's referencing run, waited for; (success, message).
 
-    ``keep_going()`` False (deactivated, closed) ends the wait.
+    ``keep_going()`` False (deactivated, closed) ends the wait; a stop, a fault or a newer motion (the
+    motion token) ends the run itself (``stop_motion``), as does its timeout. Refused while a stop input
+    is active.
     """
     c = control
+    with c.lock:
+        try:
+            if c.state is not None:
+                c.interlocks.check_no_stop(c.state)
+        except CommandRefusedError as exc:
+            return False, f'referencing refused: {exc}'
     success, message = retract()
     if not success:
         return False, f'referencing not started: {message}'
     with c.lock:
         try:
+            token = c.take_motion('referencing started')
             c.backend.reference_axes()
         except BackendError as exc:
             return False, f'referencing refused: {exc}'
         start_s = c.now_s
+    ended_ticks = 0
     while True:
         state = c.wait_for_tick(0.5)
         with c.lock:
             if state is None or c.backend is None or not keep_going():
+                if c.backend is not None:
+                    c.make_safe('referencing ended')
                 return False, 'referencing ended: bridge deactivated or backend closed'
+            if token != c.motion_token:
+                if c.backend.referencing:      # a newer motion, not a stop: end the run all the same
+                    c.backend.stop_motion()
+                return False, f'referencing ended: {c.abort_reason}'
             if not c.backend.referencing:
                 if all(state.joints.referenced):
                     return True, 'axes referenced'
-                return False, 'referencing ended with axes still unreferenced'
+                ended_ticks += 1       # the state read may predate the run's end by a cycle
+                if ended_ticks > 2:
+                    return False, 'referencing ended with axes still unreferenced'
             if c.now_s - start_s > REFERENCING_TIMEOUT_S:
                 c.make_safe('referencing timed out')
                 return False, f'referencing not done within {REFERENCING_TIMEOUT_S:g} s'

@@ -137,8 +137,13 @@ class SerialBackend(api.Backend):
         return self._is_open
 
     def now_s(self):
-        """POSIX time, s: sample stamps convert directly to ROS stamps."""
-        return time.time()
+        """Monotonic time, s: every interlock, dead-man, staleness check and duration is immune to a
+        stepped system clock (no RTC on a Raspberry Pi; NTP steps it)."""
+        return time.monotonic()
+
+    def stamp_s(self, t):
+        """Monotonic ``t`` as wall time, for ROS stamps only."""
+        return t + (time.time() - time.monotonic())
 
     # -- reading ----------------------------------------------------------------------------
     def read_state(self):
@@ -193,9 +198,14 @@ class SerialBackend(api.Backend):
                                goal.stop_at_clamp_force_n, goal.press_peak_force_n, goal.contact_stiffness_n_per_m)
 
     def stop_motion(self):
-        """Goals := where each joint stops at its acceleration limit, from the latest measurement."""
+        """Goals := where each joint stops at its acceleration limit, from the latest measurement; a
+        homing run ends (its jog goals must not replace the braking ones)."""
         self._require_open()
         with self._lock:
+            if self._homing is not None or self._homing_requested:
+                self._homing = None
+                self._homing_requested = False
+                self._homing_aborted = True     # the servo worker restores the current limit
             if self._servo_measured is not None:
                 positions, velocities, _, stamp = self._servo_measured
                 age_s = max(0.0, self.now_s() - stamp)     # the joints kept moving since they were measured
@@ -361,7 +371,9 @@ class SerialBackend(api.Backend):
                 self._state,
                 z_actuators=api.ZActuatorSample(tuple(status.z_positions_m), status.guard_stopped, stamp),
                 vacuum=api.VacuumSample(tuple(status.vacuum_pa), status.vacuum_valve, stamp),
-                tool=api.ToolSample(status.drill_valve, _feed_estimate_m(status), status.feed_at_end, stamp))
+                tool=api.ToolSample(status.drill_valve, _feed_estimate_m(status), status.feed_at_end, stamp,
+                                    valve_open=status.drill_valve, inhibit=int(status.drill_inhibit),
+                                    air_pressure_pa=status.air_pressure_pa))
             count = status.load_cell_sample_count
             # First status: only the newest conversion counts, and only if the board has made one since its
             # boot (before that its history holds placeholders whose age is the board's uptime).
@@ -445,28 +457,37 @@ class SerialBackend(api.Backend):
     def _step_homing(self, positions, stamp):
         """Servo worker: start a requested homing run, feed it, apply its corrections when done."""
         ids = [joint.servo_id for joint in self._joints]
-        if self._homing_requested:
+        with self._lock:
+            requested, aborted, self._homing_aborted = self._homing_requested, self._homing_aborted, False
+        if aborted and not requested:
+            self._bus.set_current_limit(ids, 1.0)     # stop_motion ended the run
+        if requested:
             self._bus.set_current_limit(ids, self.config.dynamixel_homing_current_fraction)
             with self._lock:     # `referencing` stays true from the request to the end of the run
-                self._homing = HomingRun(self.config.dynamixel_homing_stops, self.config.dynamixel_homing_speed,
-                                         stamp)
-                self._homing_requested = False
-        if self._homing is None:
+                if self._homing_requested:     # not ended by a stop_motion meanwhile
+                    self._homing = HomingRun(self.config.dynamixel_homing_stops,
+                                             self.config.dynamixel_homing_speed, stamp)
+                    self._homing_requested = False
+        run = self._homing
+        if run is None:
             return
-        goals = self._homing.step(positions, stamp)
-        if self._homing.done:
-            for joint, correction in zip(self._joints, self._homing.corrections):
+        goals = run.step(positions, stamp)
+        if run.done:
+            self._bus.set_current_limit(ids, 1.0)
+        with self._lock:
+            if self._homing is not run:     # a stop_motion ended it while this step ran: its goals stand
+                return
+            if not run.done:
+                self._servo_goals = {joint.servo_id: (self._to_shaft(joint, goals[i][0]),
+                                                      goals[i][1] / abs(joint.scale))
+                                     for i, joint in enumerate(self._joints)}
+                return
+            for joint, correction in zip(self._joints, run.corrections):
                 self._corrections[joint.servo_id] += correction
                 positions[ids.index(joint.servo_id)] += correction
-            self._bus.set_current_limit(ids, 1.0)
-            with self._lock:
-                self._unreferenced.clear()
-                self._servo_goals = {}     # hold where they are, in the corrected frame
-                self._homing = None
-            return
-        with self._lock:
-            self._servo_goals = {joint.servo_id: (self._to_shaft(joint, goals[i][0]), goals[i][1] / abs(joint.scale))
-                                 for i, joint in enumerate(self._joints)}
+            self._unreferenced.clear()
+            self._servo_goals = {}     # hold where they are, in the corrected frame
+            self._homing = None
 
     # -- connection management --------------------------------------------------------------
     def _connect_servos(self, link):
@@ -669,6 +690,7 @@ class SerialBackend(api.Backend):
         self._unreferenced = {joint.servo_id for joint in self._joints}
         self._corrections = {joint.servo_id: 0.0 for joint in self._joints}   # from homing: true - mapped
         self._homing_requested = False
+        self._homing_aborted = False
         self._homing = None
         self._z_command = (self.config.z_stroke_m, self.config.z_max_speed_m_s, 0.0, 0.0, 0.0)
         self._drill_on = self._vacuum_on = False
@@ -791,7 +813,7 @@ class _Link:
             return False
         self.connected = True
         self.stale = False
-        self.last_success_s = time.time()    # connect() has just talked to the device
+        self.last_success_s = time.monotonic()    # connect() has just talked to the device
         self.backoff.reset()
         self.tolerance.success()
         return True

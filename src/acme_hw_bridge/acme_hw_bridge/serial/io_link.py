@@ -40,7 +40,7 @@ class IoBoardLink:
         self.port = serial_port
         self.reply_timeout_s = reply_timeout_s
         self.framer = proto.Framer()
-        self.reply_received_s = math.nan    # time.time() when the last reply was decoded
+        self.reply_received_s = math.nan    # time.monotonic() when the last reply was decoded
         self._seq = 0
 
     def next_seq(self):
@@ -78,5 +78,5 @@ class IoBoardLink:
                 if isinstance(reply, proto.Nack):
                     raise IoBoardRefused(f'I/O board refused {type(request).__name__}: {reply.reason.name}',
                                          reply.reason)
-                self.reply_received_s = time.time()
+                self.reply_received_s = time.monotonic()
                 return reply

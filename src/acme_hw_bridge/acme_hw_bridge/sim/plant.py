@@ -272,7 +272,7 @@ class SimMachine:
         z = ZActuatorSample(tuple(map(float, self._z_pos)), self._guard_stopped, t)
         vacuum = VacuumSample(tuple(map(float, self._vacuum_reading)), self._valve_open, t)
         tool = ToolSample(self._drill_on, self._feed, self._feed >= self.config.drill_stroke_m - 1e-6, t,
-                          normality_error_rad=self.contact().tilt_error_rad)
+                          normality_error_rad=self.contact().tilt_error_rad, valve_open=self._drill_on, inhibit=0)
         return MachineState(t, joints, z, self._lc_latest, vacuum, tool, tuple(self._hw_faults.values()))
 
     def _refuse_when_silent(self, what: str) -> None:
