@@ -156,6 +156,11 @@ class DrillExecutor:
                     return ended(DrillError.VALVE_CLOSED_EARLY, f'valve closed by the board ({inhibit_name(inhibit)}) '
                                  f'after {on_s:.2f} s of {duration_s:g} s', inhibit)
                 if token != c.motion_token:
+                    inhibit = _fault_inhibit(c.abort_fault)
+                    if inhibit:      # a fault that closes the valve (air, clamp, vacuum): the board's reason
+                        error = DrillError.VALVE_NOT_OPENED if opened_s is None else DrillError.VALVE_CLOSED_EARLY
+                        return ended(error, f'ended by {inhibit_name(inhibit)} after {on_s:.2f} s of '
+                                     f'{duration_s:g} s: {c.abort_reason}', inhibit, off=False)
                     return ended(DrillError.STOPPED, f'ended: {c.abort_reason}', off=False)
                 if requester.is_cancel_requested:
                     return ended(DrillError.CANCELED, 'drill canceled')
@@ -190,11 +195,13 @@ class DrillExecutor:
             with c.lock:
                 reaction = c.make_safe('ROS shut down')
             return DrillOutcome(DrillError.STOPPED, f'ended: ROS shut down: {reaction}', on_s, False, peak)
-        # Z may move once the machine itself reports the valve closed.
+        # Z may move once the machine itself reports the valve closed; the on-time runs until then.
         at_end = state.tool.feed_at_end
         deadline = now + _DRILL_OFF_WAIT_S
         while state.tool.valve_open and c.now_s < deadline and self._is_running():
             state = c.wait_for_tick(0.5) or state
+            if state.tool.valve_open:
+                on_s = max(on_s, state.tool.stamp_s - opened_s)
         if state.tool.valve_open:
             with c.lock:
                 reaction = c.make_safe('drill still on')
@@ -211,10 +218,13 @@ def _closed_by_board(inhibit: int) -> bool:
 
 def _reason(state: MachineState) -> int:
     """The board's reason the valve is closed; a board fault named by what it stands for (air, clamp, vacuum)."""
-    inhibit = state.tool.inhibit
-    if inhibit == INHIBIT_FAULT:
-        codes = {f.code for f in state.faults}
-        for code, reason in _FAULT_INHIBITS:
-            if code in codes:
-                return reason
-    return inhibit
+    if state.tool.inhibit == INHIBIT_FAULT:
+        for fault in state.faults:
+            if _fault_inhibit(fault):
+                return _fault_inhibit(fault)
+    return state.tool.inhibit
+
+
+def _fault_inhibit(fault: Fault | None) -> int:
+    """The inhibit reason a fault stands for (air, clamp, vacuum), else 0."""
+    return dict(_FAULT_INHIBITS).get(fault.code, 0) if fault is not None else 0

@@ -47,7 +47,6 @@ class HomingRun:
     def __init__(self, stops, speeds, now_s):
         self.stops, self.speeds = tuple(stops), tuple(speeds)
         self._stage = 0
-        self._stage_start_s = now_s
         self._history = []            # (t, measured joint values) of the running stage
         self._backing_off = True      # the stage's back-off away from its stop, before the approach
         self._leg_start = None        # measured joint values where the back-off / approach began
@@ -66,22 +65,24 @@ class HomingRun:
         if self._leg_start is None:
             self._leg_start = tuple(measured)
         self._history.append((now_s, tuple(measured)))
-        while self._history and self._history[0][0] < now_s - STALL_WINDOW_S:
+        # Keep one sample at or before the window's start: a late cycle (a loaded host) must not make
+        # a stall of one sample compared with itself.
+        while len(self._history) > 1 and self._history[1][0] <= now_s - STALL_WINDOW_S:
             self._history.pop(0)
-        started = now_s - self._stage_start_s >= STALL_WINDOW_S
-        oldest = self._history[0][1]
-        stalled = started and all(abs(measured[i] - oldest[i]) < STALL_TRAVEL[i] for i in indexes)
+        oldest_s, oldest = self._history[0]
+        stalled = now_s - oldest_s >= STALL_WINDOW_S and \
+            all(abs(measured[i] - oldest[i]) < STALL_TRAVEL[i] for i in indexes)
         travelled = all(abs(measured[i] - self._leg_start[i]) >= MIN_TRAVEL[i] for i in indexes)
         if self._backing_off and (travelled or stalled):      # off the stop, or blocked at the other one
             self._backing_off = False
-            self._stage_start_s, self._history, self._leg_start = now_s, [], tuple(measured)
+            self._history, self._leg_start = [], tuple(measured)
             stalled = False
         elif stalled and not travelled:
             stalled = False       # no approach yet: a servo that does not move is not at a stop
         if stalled:
             self._reached(name, measured)
             self._stage += 1
-            self._stage_start_s, self._history = now_s, []
+            self._history = []
             self._backing_off, self._leg_start = True, None
             self.message = 'referenced' if self.done else f'homing {_STAGES[self._stage][0]}'
             return {i: (measured[i], self._speed(i)) for i in range(4)}    # hold where stopped
