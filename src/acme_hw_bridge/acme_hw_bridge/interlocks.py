@@ -426,13 +426,13 @@ class Interlocks:
         if not (math.isfinite(stop_at_clamp_force_n) and 0.0 <= stop_at_clamp_force_n <= c.max_clamp_force_n):
             raise InvalidCommandError(f'stop_at_clamp_force_n: expected 0..{c.max_clamp_force_n:.0f} N '
                                       f'(max_clamp_force_n), got {stop_at_clamp_force_n}')
+        self.check_no_stop(state)
         self._check_limits(target)
         current = state.joints.position
         moves = [abs(t - q) > _POSITION_TOLERANCE for t, q in zip(target, current)]
         lowers_z = target[0] < current[0] - _POSITION_TOLERANCE
         if state.tool.drill_on:
             raise CommandRefusedError('drill is on: no motion while drilling; turn the drill off first')
-        self.check_no_stop(state)
         if any(moves[1:]) and self.nose_pressed(state):
             raise CommandRefusedError(
                 f'nose is pressed onto the panel (clamp force {state.load_cell.force_n:.0f} N, '
