@@ -47,18 +47,19 @@ def test_no_motion_at_all_while_a_stop_input_is_active_or_latched(tmp_path):
         machine.io_board.press_estop(True)
         core.wait_for(lambda s: any(f.code.value == 'emergency_stop' for f in c.interlocks.active_faults),
                       'emergency stop latched')
-        home = core.state.joints.position
-        for index, delta in ((1, 0.01), (2, 0.01), (3, 0.05), (4, 0.05), (0, -0.002)):   # inwards from the stops
-            target = list(home)
-            target[index] += delta
-            outcome = core.motion.run(tuple(target), 0.0, 0.0, LiveRequester())
-            assert outcome.error is MoveError.INTERLOCK and 'emergency_stop' in outcome.message, (index, outcome)
+        at_stops = core.state.joints.position      # the X-Y corner and the tilts' low stops
+        # X, Y (motor A = x - y, motor B = x + y), each tilt, Z down: every one inwards, within its limits.
+        moves = ((0.0, 0.01, 0.01, 0.0, 0.0), (0.0, -0.01, 0.01, 0.0, 0.0), (0.0, 0.0, 0.0, 0.05, 0.0),
+                 (0.0, 0.0, 0.0, 0.0, 0.05), (-0.002, 0.0, 0.0, 0.0, 0.0))
+        for move in moves:
+            target = tuple(q + d for q, d in zip(at_stops, move))
+            outcome = core.motion.run(target, 0.0, 0.0, LiveRequester())
+            assert outcome.error is MoveError.INTERLOCK and 'emergency_stop' in outcome.message, (move, outcome)
         machine.io_board.press_estop(False)      # released, not yet cleared by home: still latched
         core.wait_for(lambda s: not s.tool.stale, 'a fresh board status')
-        target = list(home)
-        target[1] += 0.01
-        assert core.motion.run(tuple(target), 0.0, 0.0, LiveRequester()).error is MoveError.INTERLOCK
-        assert max(abs(a - b) for a, b in zip(core.state.joints.position, home)) < 1e-4
+        target = tuple(q + d for q, d in zip(at_stops, moves[0]))
+        assert core.motion.run(target, 0.0, 0.0, LiveRequester()).error is MoveError.INTERLOCK
+        assert max(abs(a - b) for a, b in zip(core.state.joints.position, at_stops)) < 1e-4
 
 
 def test_the_safe_reaction_survives_a_board_power_cycle_mid_drill_and_says_retracted_only_when_measured(
