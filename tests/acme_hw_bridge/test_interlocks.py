@@ -137,6 +137,38 @@ def test_drill_refused_without_attachment_or_clamp(locks, changes, match):
     locks.check_drill(state, False)    # off is always allowed
 
 
+def test_drill_refused_below_the_boards_air_minimum_and_never_by_a_lower_setting():
+    locks = Interlocks(InterlockConfig(min_air_pressure_pa=100e3), load_cell_rate_hz=80.0)
+    state = clamped(locks)
+    low_air = replace(state, tool=replace(state.tool, air_pressure_pa=600e3))
+    with pytest.raises(CommandRefusedError, match='air pressure 600 kPa below the minimum 620 kPa'):
+        locks.check_drill(low_air, True)
+    locks.check_drill(replace(state, tool=replace(state.tool, air_pressure_pa=700e3)), True)
+
+
+def test_drill_start_takes_no_vacuum_hysteresis(locks):
+    state = clamped(locks)                                  # attached: held down to 48 kPa from now on
+    band = replace(state, vacuum=replace(state.vacuum, vacuum_pa=(79_000.0, 49_000.0, 79_000.0, 79_000.0)))
+    assert locks.update(band, [], T0) == []                 # no vacuum loss: within the hysteresis
+    with pytest.raises(CommandRefusedError, match='vacuum not attached.*cup_2'):
+        locks.check_drill(band, True)                       # the board's minimum is 50 kPa
+
+
+@pytest.mark.parametrize('code', [FaultCode.EMERGENCY_STOP, FaultCode.COBOT_STOP])
+def test_no_motion_at_all_while_a_stop_input_is_active_or_latched(locks, code):
+    stop = Fault(code, Subsystem.TOOL, 'io_board', 'stop input', T0)
+    state = make_state(faults=(stop,))
+    locks.update(state, [], T0)
+    for joint, delta in ((0, 0.0), (1, 0.01), (3, 0.05), (4, 0.05)):
+        target = list(HOME)
+        target[joint] += delta if joint else -0.002
+        with pytest.raises(CommandRefusedError, match=f'stop active \\({code.value}\\)'):
+            locks.check_move(state, target)
+    released = make_state()                                 # the input released: latched until reset
+    with pytest.raises(CommandRefusedError, match='stop active'):
+        locks.check_move(released, (HOME[0], HOME[1] + 0.01) + HOME[2:])
+
+
 def test_drill_refused_on_a_stale_load_cell(locks):
     state = clamped(locks)
     state = replace(state, load_cell=replace(state.load_cell, stamp_s=T0 - 0.5))

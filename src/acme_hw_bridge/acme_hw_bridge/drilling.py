@@ -99,19 +99,20 @@ class DrillExecutor:
             requester: DrillRequester) -> DrillOutcome:
         """Drill (see the module docstring); returns how it ended, the drill off in every case."""
         c = self._control
-        max_on_s = c.interlocks.config.drill_max_on_s if c.interlocks is not None else 0.0
-        if not (math.isfinite(duration_s) and math.isfinite(timeout_s) and duration_s >= 0.0 and timeout_s >= 0.0):
-            return DrillOutcome(DrillError.INVALID, f'drill refused: duration and timeout expected finite and '
-                                                    f'>= 0 s, got {duration_s}, {timeout_s}')
-        limit_s = min(timeout_s or max_on_s, max_on_s)
-        if duration_s > limit_s:
-            return DrillOutcome(DrillError.INVALID, f'drill refused: duration {duration_s:g} s above the limit '
-                                                    f'{limit_s:g} s (timeout, interlocks.drill_max_on_s)')
         with c.lock:
             try:
                 state = c.require_active()
             except CommandRefusedError as exc:
                 return DrillOutcome(DrillError.INTERLOCK, f'drill refused: {exc}')
+            max_on_s = c.interlocks.config.drill_max_on_s
+            if not (math.isfinite(duration_s) and math.isfinite(timeout_s) and duration_s >= 0.0
+                    and timeout_s >= 0.0):
+                return DrillOutcome(DrillError.INVALID, f'drill refused: duration and timeout expected finite and '
+                                                        f'>= 0 s, got {duration_s}, {timeout_s}')
+            limit_s = min(timeout_s or max_on_s, max_on_s)
+            if duration_s > limit_s:
+                return DrillOutcome(DrillError.INVALID, f'drill refused: duration {duration_s:g} s above the '
+                                                        f'limit {limit_s:g} s (timeout, interlocks.drill_max_on_s)')
             refusal = self._refusal(state)
             if refusal is not None:
                 return refusal
