@@ -733,7 +733,7 @@ class SerialBackend(api.Backend):
         for link in self._links:
             values = {key: _text(value) for key, value in self.link_status[link.name].items()}
             values['port'] = link.path
-            durations_ms = sorted(d * 1e3 for d in link.cycle_durations_s)
+            durations_ms = sorted(d * 1e3 for d in list(link.cycle_durations_s))   # a copy: the worker appends
             if durations_ms:
                 values.update(cycle_p50_ms=f'{durations_ms[len(durations_ms) // 2]:.2f}',
                               cycle_p99_ms=f'{durations_ms[int(0.99 * (len(durations_ms) - 1))]:.2f}',
