@@ -54,14 +54,16 @@ accepted whenever the backend is open):
   Its client publishes the goal's UUID on ``drill/heartbeat`` (unique_identifier_msgs/UUID) at
   10 Hz or faster; silent for ``interlocks.drill_requester_timeout_s`` (0.6 s wall) the drill
   stops (drill off, Z retracted): a requester that disappears stops the drill within 1 s.
-- services ``vacuum`` and ``drill`` (std_srvs/SetBool): the Venturi valve and the drill solenoid
-  (kept for maintenance; the ``drill`` action is what a sequence uses). Drill on passes the same
-  checks as the action (still axes, no motion goal, every cup attached, the clamp force >=
-  ``interlocks.clamp_force_threshold_n`` (default 600 N) on a trustworthy load cell, no latched
-  fault) and the same bound: a drill left on longer than ``interlocks.drill_max_on_s`` (default
-  30 s) is a ``drill_timeout`` fault, and the I/O board turns it off by itself at that limit.
-  Vacuum off is refused while the nose is pressed or the drill runs. Attachment itself is seen on
-  ``vacuum`` (``all_attached``).
+- services ``vacuum`` and ``drill`` (std_srvs/SetBool): the Venturi valve; the drill solenoid **off
+  only** (true is refused: only the bounded, heartbeat-watched ``drill`` action switches the drill on;
+  false ends a running drill goal as failed ``STOPPED``). The drill action passes the checks of
+  ``Interlocks.check_drill`` (still axes, no motion goal, every cup at or above
+  ``interlocks.attach_threshold_pa`` with no hysteresis, the clamp force >=
+  ``interlocks.clamp_force_threshold_n`` (default 600 N) on a trustworthy load cell, the supply air
+  >= ``interlocks.min_air_pressure_pa`` and never below the board's 620 kPa, no latched fault), the
+  very thresholds it sends the board; its outcome is the board's measured valve (``drilling``), with a
+  typed ``error_code`` and the board's ``inhibit`` reason. Vacuum off is refused while the nose is
+  pressed or the drill runs. Attachment itself is seen on ``vacuum`` (``all_attached``).
 - ``home`` (std_srvs/Trigger): drill off, clears faults whose cause is gone (reboots faulted servos),
   retracts Z, then moves X-Y and tilts to ``acme_kinematics.HOME_Q``; answers when home is reached
   (success) or with the faults that remain latched.
