@@ -52,7 +52,7 @@ def run_referencing(control: ControlLoop, retract: Callable[[], tuple[bool, str]
     while True:
         state = c.wait_for_tick(0.5)
         with c.lock:
-            if state is None or c.backend is None or not keep_going():
+            if state is None or c.backend is None or c.backend_dead or not keep_going():
                 if c.backend is not None:
                     c.make_safe('referencing ended')
                 return False, 'referencing ended: bridge deactivated or backend closed'
@@ -97,7 +97,7 @@ def _drive(c: ControlLoop, goal_for: Callable, arrived: Callable, what: str) -> 
     while True:
         state = c.wait_for_tick(0.5)
         with c.lock:
-            if state is None or c.backend is None:
+            if state is None or c.backend is None or c.backend_dead:
                 return False, 'backend closed'
             if arrived(state.joints.position) and all(abs(v) < _STILL_VELOCITY for v in state.joints.velocity):
                 return True, what
