@@ -18,7 +18,6 @@ import pytest
 
 from acme_hw_bridge import io_board_firmware as fw
 from acme_hw_bridge.backend import DrillLimits, JointGoal
-from acme_hw_bridge.backend import JointGoal
 from acme_hw_bridge.control import ControlLoop
 from acme_hw_bridge.drilling import DrillExecutor
 from acme_hw_bridge.interlocks import InterlockConfig, Interlocks
