@@ -515,12 +515,13 @@ def test_inject_fault_refuses_an_unknown_fault_or_target(graph):
 
 
 # ====================================================================== lifecycle
-def test_bad_parameter_fails_configure_and_a_good_one_recovers():
-    g = Graph({'sim.load_cell_rate_hz': 40.0}, activate=False)
+def test_a_failed_configure_recovers_once_a_parameter_is_set_while_unconfigured():
+    # The serial backend with no devices at its ports: configure fails, the parameters stay settable.
+    g = Graph({'backend': 'serial', 'serial.open_timeout_s': 0.5}, activate=False)
     try:
         assert g.bridge.trigger_configure() == TransitionCallbackReturn.FAILURE
         assert g.bridge.backend is None
-        g.bridge.set_parameters([Parameter('sim.load_cell_rate_hz', value=80.0)])
+        assert g.bridge.set_parameters([Parameter('backend', value='sim')])[0].successful
         assert g.bridge.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert g.bridge.trigger_activate() == TransitionCallbackReturn.SUCCESS
         assert g.set_bool('vacuum', True).success
@@ -624,17 +625,30 @@ def test_a_dead_backend_deactivates_the_node_and_configure_recovers(graph):
     assert graph.set_bool('vacuum', True).success
 
 
-@pytest.mark.parametrize('name, value, reason', [
+BAD_VALUES = [
     ('joint_state_rate_hz', -5.0, 'joint_state_rate_hz: expected a finite value > 0'),
     ('backend', 'carrier_pigeon', "backend: expected one of ('sim', 'serial')"),
     ('sim.load_cell_rate_hz', 40.0, 'sim.load_cell_rate_hz: expected 10 or 80'),
-    ('interlocks.clamp_force_threshold_n', 5000.0, 'clamp_force_threshold_n <= max_clamp_force_n'),
-    ('limits.d1_max_m', -1.0, 'd1_min_m < d1_max_m expected'),
-])
-def test_a_bad_parameter_value_is_refused_at_once_naming_it(graph, name, value, reason):
-    result = graph.bridge.set_parameters([Parameter(name, value=value)])[0]
-    assert not result.successful and reason in result.reason
-    assert graph.bridge.set_parameters([Parameter('status_rate_hz', value=10.0)])[0].successful
+    ('interlocks.contact_force_n', 700.0, 'contact_force_n < clamp_force_threshold_n <= max_clamp_force_n'),
+    ('limits.d1_max_m', 0.0, 'limits.d1_min_m < d1_max_m expected'),
+]
+
+
+def test_a_bad_parameter_value_is_refused_at_once_naming_it():
+    g = Graph({}, activate=False)
+    try:
+        for name, value, reason in BAD_VALUES:
+            result = g.bridge.set_parameters([Parameter(name, value=value)])[0]
+            assert not result.successful and reason in result.reason, (name, result.reason)
+        assert g.bridge.set_parameters([Parameter('status_rate_hz', value=10.0)])[0].successful
+    finally:
+        g.close()
+
+
+def test_a_change_while_configured_is_refused_naming_why_not_kept_for_the_next_configure(graph):
+    result = graph.bridge.set_parameters([Parameter('status_rate_hz', value=10.0)])[0]
+    assert not result.successful and 'read at configure and the bridge is configured: cleanup first' in result.reason
+    assert graph.bridge.get_parameter('status_rate_hz').value == 20.0
 
 
 # ====================================================================== drill action

@@ -271,7 +271,7 @@ def test_from_params_takes_ros_parameter_values():
     ({'io_board.hx711_rate_hz': 40}, r'serial\.io_board\.hx711_rate_hz: expected one of \(10, 80\), got 40'),
     ({'dynamixel.servo_ids': [1, 2, 3]}, r'serial\.dynamixel\.servo_ids: expected 4 values'),
     ({'dynamixel.servo_ids': [1, 2, 2, 4]}, r'serial\.dynamixel\.servo_ids: expected distinct IDs'),
-    ({'dynamixel.watchdog_timeout_s': 3.0}, r'serial\.dynamixel\.watchdog_timeout_s: expected 0\.\.2\.54 s'),
+    ({'dynamixel.watchdog_timeout_s': 3.0}, r'serial\.dynamixel\.watchdog_timeout_s: expected <= 2\.54 \(Bus Watchdog'),
     ({'dynamixel.comm_error_tolerance': -1}, r'serial\.dynamixel\.comm_error_tolerance: expected an integer >= 0'),
     ({'cycle_period_s': 0.0}, r'serial\.cycle_period_s: expected > 0, got 0\.0'),
     ({'z_max_speed_m_s': math.nan}, r'serial\.z_max_speed_m_s: expected > 0, got nan'),

@@ -82,10 +82,12 @@ ends any goal, drill off, Z retracted; *cleanup* closes the backend. A failed co
 *unconfigured*; a backend that dies while active makes the node deactivate itself (cleanup,
 configure and activate again to recover). No error needs a process restart.
 
-Parameters are read at *configure*; a bad value set at any time (``ros2 param set``) is refused at
-once with the reason naming it.
+Parameters are read at *configure*. Each has a descriptor (``ros2 param describe``: description, hard
+bounds and their source, e.g. ``interlocks.max_clamp_force_n`` 700..1500 N); a value outside them
+ends the program at start (exit 2, naming it) and is refused by ``ros2 param set``, as is any change
+while the node is configured (cleanup first: nothing is taken silently for the next configure).
 
-Parameters (config/bridge.yaml, ``bridge: ros__parameters:``):
+Parameters (config/bridge.yaml, ``/**/bridge: ros__parameters:``):
 ``backend`` (``sim``), ``autostart`` (false), ``joint_state_rate_hz`` (100), ``status_rate_hz`` (20),
 ``diagnostics_period_s`` (1.0), ``machine_state_period_s`` (1.0), ``max_loop_rate_hz`` (250, wall), ``clock_rate_hz`` (100, wall),
 ``goal_tolerance_m`` (2e-4), ``goal_tolerance_rad`` (2e-3), ``move_timeout_margin_s`` (5.0),
@@ -110,6 +112,7 @@ from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackRet
 
 import acme_kinematics as ak
 from acme_common.graph import run_node
+from acme_common.parameters import on_change
 
 from .backend import Backend, BackendError, JointGoal, MachineState
 from .commands import CommandInterfaces
@@ -129,8 +132,8 @@ class BridgeNode(LifecycleNode):
     """The hardware bridge: backend <-> ROS, with the interlocks in between."""
 
     def __init__(self, **kwargs):
-        super().__init__('bridge', automatically_declare_parameters_from_overrides=True, **kwargs)
-        declare_parameters(self)
+        super().__init__('bridge', **kwargs)
+        specs = declare_parameters(self)
         self._settings = BridgeSettings()
         self._control = ControlLoop(self.get_logger(), self.context.ok, self._on_backend_dead)
         self._motion = MotionExecutor(self._control, lambda: self._settings, self.context.ok)
@@ -138,7 +141,7 @@ class BridgeNode(LifecycleNode):
         self._drilling = DrillExecutor(self._control, lambda: 1.0 / self._settings.status_rate_hz, self.context.ok)
         self._commands = CommandInterfaces(self, self._control, self._motion, self._drilling,
                                            lambda: self._settings.geometry)
-        self.add_on_set_parameters_callback(lambda parameters: check_parameter_change(self, parameters))
+        on_change(self, specs, lambda changes: check_parameter_change(self, changes, self._control.backend is not None))
 
     # ================================================================ lifecycle
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:

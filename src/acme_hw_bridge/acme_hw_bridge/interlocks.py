@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 import acme_kinematics as ak
+from acme_common.settings import check_bounds, setting
 
 from .backend import (CUP_NAMES, JOINT_COUNT, DrillLimits, Fault, FaultCode, ForceSample, JointGoal,
                       MachineState, Subsystem)
@@ -56,6 +57,13 @@ _RATE_WINDOW_S = 1.0            # s of samples in the per-subsystem rate estimat
 _MIN_AUTO_LC_TIMEOUT_S = 0.15   # s: a host poll stalled by a loaded CPU is not a dead load cell
 _MOVING_VELOCITY = 1e-4         # m/s, rad/s: a servo joint faster than this is moving
 _SERVO_JOINT_LABELS = ('corexy_a', 'corexy_b', 'tilt_b', 'tilt_a')
+#: Hard bounds of the interlock settings (thesis): passive normalisation (3.3), the maximum clamp
+#: force every unit takes (Table 3-4, lower end of 1500-2360 N), the vacuum at which four 100 mm cups
+#: (3.5: 100-120 mm) hold that clamp reaction, one atmosphere.
+PASSIVE_NORMALISATION_N = 565.77
+MAX_CLAMP_FORCE_N = 1500.0
+CUP_HOLD_MIN_PA = MAX_CLAMP_FORCE_N / (4 * math.pi * 0.05 ** 2)
+ATMOSPHERE_PA = 101_325.0
 
 
 class CommandRefusedError(ValueError):
@@ -122,12 +130,21 @@ class InterlockConfig:
     """
 
     limits: ak.JointLimits = field(default_factory=ak.JointLimits)
-    max_velocity: tuple[float, ...] = HARDWARE_MAX_VELOCITY
-    clamp_force_threshold_n: float = 600.0
-    clamp_hysteresis_n: float = 100.0
-    max_clamp_force_n: float = 1500.0
+    max_velocity: tuple[float, ...] = setting(HARDWARE_MAX_VELOCITY, high=HARDWARE_MAX_VELOCITY,
+                                              source='thesis 3.4: Z 10 mm/s, X-Y 62 mm/s, tilts 5.5 rev/min')
+    clamp_force_threshold_n: float = setting(600.0, low=PASSIVE_NORMALISATION_N, high=MAX_CLAMP_FORCE_N,
+                                             source='thesis 3.3: passive normalisation needs 565.77 N; '
+                                                    'at most the maximum clamp force')
+    clamp_hysteresis_n: float = setting(100.0, low=0.0, high=PASSIVE_NORMALISATION_N,
+                                        source='the hold minimum, threshold - hysteresis, is never negative')
+    max_clamp_force_n: float = setting(1500.0, low=700.0, high=MAX_CLAMP_FORCE_N,
+                                       source='thesis Table 3-2: 700 N required; Table 3-4: 1500-2360 N '
+                                              'achievable, the lower end is what every unit takes')
     contact_force_n: float = 30.0
-    attach_threshold_pa: float = 50_000.0
+    attach_threshold_pa: float = setting(50_000.0, low=CUP_HOLD_MIN_PA, high=ATMOSPHERE_PA,
+                                         source='thesis 3.5: four 100 mm cups hold the 1500 N clamp reaction '
+                                                'from 1500 N / (4 pi (0.05 m)^2) = 47.7 kPa; gauge vacuum '
+                                                'cannot exceed one atmosphere')
     vacuum_hysteresis_pa: float = 2_000.0
     state_timeout_s: float = 0.25
     load_cell_timeout_s: float = 0.0
@@ -135,11 +152,16 @@ class InterlockConfig:
     noise_limit_n: float = 40.0
     z_sync_tolerance_m: float = 0.001
     retracted_clearance_m: float = 0.002
-    drill_max_on_s: float = 30.0
+    drill_max_on_s: float = setting(30.0, high=60.0, source='thesis 4.4.2: a hole drills in about 16 s; '
+                                                            'a longer limit is no dead-man')
     xy_clearance_m: float = 0.002
-    drill_requester_timeout_s: float = 0.6
-    press_overshoot_fraction: float = 0.04
-    contact_stiffness_n_per_m: float = 2.77e6
+    drill_requester_timeout_s: float = setting(0.6, low=0.05, high=1.0,
+                                               source='a silent requester has the drill stopped within 1 s')
+    press_overshoot_fraction: float = setting(0.04, low=0.001, high=0.05,
+                                              source='the press must hold within 5 % of its force')
+    contact_stiffness_n_per_m: float = setting(2.77e6, low=2.77e6,
+                                               source='Appendix C: a softer assumption lets the measured '
+                                                      'panel overshoot the bounded press')
 
     def __post_init__(self):
         if len(self.max_velocity) != JOINT_COUNT or not all(
@@ -162,6 +184,15 @@ class InterlockConfig:
                              f'{self.contact_force_n}, {self.clamp_force_threshold_n}, {self.max_clamp_force_n}')
         if int(self.stuck_samples) != self.stuck_samples or self.stuck_samples < 3:
             raise ValueError(f'stuck_samples: expected an integer >= 3, got {self.stuck_samples!r}')
+        check_bounds(self)
+        if self.attach_threshold_pa - self.vacuum_hysteresis_pa < CUP_HOLD_MIN_PA:
+            raise ValueError(f'vacuum_hysteresis_pa: expected attach_threshold_pa - vacuum_hysteresis_pa >= '
+                             f'{CUP_HOLD_MIN_PA:.0f} Pa (a cup that counts as attached holds the maximum clamp '
+                             f'reaction), got {self.attach_threshold_pa} - {self.vacuum_hysteresis_pa}')
+        if self.clamp_force_threshold_n - self.clamp_hysteresis_n < self.contact_force_n:
+            raise ValueError(f'clamp_hysteresis_n: expected the hold minimum clamp_force_threshold_n - '
+                             f'clamp_hysteresis_n >= contact_force_n ({self.contact_force_n} N), got '
+                             f'{self.clamp_force_threshold_n} - {self.clamp_hysteresis_n}')
 
     @classmethod
     def from_params(cls, params: Mapping[str, Any], limits: ak.JointLimits | None = None) -> 'InterlockConfig':

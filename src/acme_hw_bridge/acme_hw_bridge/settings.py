@@ -1,33 +1,67 @@
-"""The bridge's parameters: declaration, validation (naming the parameter) and the backend they select.
+"""The bridge's parameters: declaration with descriptors, validation (naming the parameter), the backend.
 
 Groups: the node's own (:class:`BridgeSettings`, ``kinematic_model`` among them, normally from
 config/kinematics.yaml given as a second params file), ``limits.*`` (``acme_kinematics.JointLimits``),
 ``interlocks.*`` (``interlocks.InterlockConfig``), ``sim.*`` (``sim.SimConfig``) and ``serial.*``
-(``serial.SerialConfig``, from the params file only). Values are read at *configure*; a bad value
-set at any time is refused at once by :func:`check_parameter_change`.
+(``serial.SerialConfig``). Each parameter's description and hard bounds come from those definitions
+(``acme_common.parameters``). A value outside them is refused at start (ValueError: exit 2) and on
+set; every value is read at *configure*, so a change is refused while the bridge is configured
+(cleanup first) rather than taken silently at the next configure. ``autostart`` is read-only.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
-
 import acme_kinematics as ak
+from acme_common.parameters import ParameterSpec, declare, specs_of
+from acme_common.settings import check_bounds, setting
 
 from .backend import Backend
 from .interlocks import InterlockConfig
+from .serial.config import SerialConfig, _param as serial_parameter
 from .sim import SimBackend, SimConfig
 
-__all__ = ['BridgeSettings', 'declare_parameters', 'read_settings', 'prefixed', 'check_parameter_change',
-           'make_backend']
+__all__ = ['BridgeSettings', 'parameter_specs', 'declare_parameters', 'read_settings', 'prefixed',
+           'check_parameter_change', 'make_backend']
 
 _BACKENDS = ('sim', 'serial')
+_GROUPS = ('limits', 'interlocks', 'sim', 'serial')
+_AT_CONFIGURE = ' Read at configure: refused while the bridge is configured (cleanup first).'
 
 
 @dataclass(frozen=True)
 class BridgeSettings:
-    """The node's own parameters (validated)."""
+    """The node's own parameters (validated).
+
+    Attributes
+    ----------
+    backend : str
+        ``sim`` (the simulated machine) or ``serial`` (the real one: config/serial.yaml).
+    autostart : bool
+        Configure and activate at start (no lifecycle manager needed).
+    joint_state_rate_hz : float
+        joint_states and tcp_pose rate, Hz of backend time (sim time under sim).
+    status_rate_hz : float
+        vacuum, tool_state and move_to feedback rate, Hz.
+    diagnostics_period_s : float
+        /diagnostics period, s.
+    machine_state_period_s : float
+        machine_state (latched) at least this often, and on every change, s.
+    max_loop_rate_hz : float
+        Wall-clock cap of the control loop, Hz (bounds the CPU at a sim speed-up).
+    clock_rate_hz : float
+        /clock messages per wall second (sim backend).
+    goal_tolerance_m : float
+        move_to: a prismatic joint (d1, LA, LB) is there within this, m.
+    goal_tolerance_rad : float
+        move_to: a tilt is there within this, rad.
+    move_timeout_margin_s : float
+        A phase times out after 2 x its duration + this, s.
+    kinematic_model : str
+        The kinematic model (config/kinematics.yaml's ``/**`` section): Cartesian goals, tcp_pose, the sim's nose.
+    """
 
     backend: str = 'sim'
     autostart: bool = False
@@ -37,10 +71,11 @@ class BridgeSettings:
     machine_state_period_s: float = 1.0
     max_loop_rate_hz: float = 250.0
     clock_rate_hz: float = 100.0
-    goal_tolerance_m: float = 2e-4
-    goal_tolerance_rad: float = 2e-3
+    goal_tolerance_m: float = setting(2e-4, low=1e-6, high=1e-3,
+                                      source='thesis Table 3-2: positioning error 1 mm at most')
+    goal_tolerance_rad: float = setting(2e-3, low=1e-5, high=math.radians(2.0),
+                                        source='thesis Table 3-2: normal error 2 deg at most')
     move_timeout_margin_s: float = 5.0
-    #: The kinematic model (config/kinematics.yaml's ``/**`` section): Cartesian goals, tcp_pose, the sim's nose.
     kinematic_model: str = ak.DEFAULT_MODEL
 
     def __post_init__(self):
@@ -55,6 +90,7 @@ class BridgeSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ValueError(f'{name}: expected a finite value > 0, got {value!r}')
+        check_bounds(self)
 
     @property
     def geometry(self) -> ak.Geometry:
@@ -62,29 +98,30 @@ class BridgeSettings:
         return ak.Geometry(model=self.kinematic_model)
 
 
-def declare_parameters(node) -> None:
-    """Declare every parameter with its default, unless the params file already did."""
-    for name, default in vars(BridgeSettings()).items():
-        _declare(node, name, default)
-    for name, default in vars(ak.JointLimits()).items():
-        _declare(node, f'limits.{name}', default)
-    for name, default in vars(InterlockConfig()).items():
-        if name != 'limits':
-            _declare(node, f'interlocks.{name}', default)
-    for name, default in vars(SimConfig()).items():
-        _declare(node, f'sim.{name}', default)      # serial.* come from the params file only
+def parameter_specs() -> list[ParameterSpec]:
+    """Every parameter of the bridge, with its description and bounds from the settings' definitions."""
+    own = [dataclasses.replace(spec, read_only=True, description=spec.description[:-len(_AT_CONFIGURE)]
+                               + ' Read at start: read-only.') if spec.name == 'autostart' else spec
+           for spec in specs_of(BridgeSettings, suffix=_AT_CONFIGURE)]
+    return (own + specs_of(ak.JointLimits, 'limits.', skip=('tolerance',), suffix=_AT_CONFIGURE)
+            + specs_of(InterlockConfig, 'interlocks.', skip=('limits',), suffix=_AT_CONFIGURE)
+            + specs_of(SimConfig, 'sim.', suffix=_AT_CONFIGURE)
+            + specs_of(SerialConfig, name=serial_parameter, suffix=_AT_CONFIGURE))
 
 
-def _declare(node, name: str, default) -> None:
-    """Declare with a default unless the params file already did; sequences as lists."""
-    if node.has_parameter(name):
-        return
-    if isinstance(default, tuple):
-        default = list(default)
-    if default == []:     # an empty list has no type of its own: the fault specs are strings
-        node.declare_parameter(name, default, ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY))
-    else:
-        node.declare_parameter(name, default)
+def declare_parameters(node) -> list[ParameterSpec]:
+    """Declare every parameter (params files and ``-p`` first) and check the whole set; the specs.
+
+    Raises
+    ------
+    ValueError
+        A value outside its bounds, of the wrong type, under a group but unknown (a misspelt name), or
+        that its group refuses (e.g. ``interlocks.clamp_force_threshold_n`` above the maximum), naming it.
+    """
+    specs = parameter_specs()
+    declare(node, specs, groups=_GROUPS)
+    check_parameter_change(node, {}, configured=False)
+    return specs
 
 
 def prefixed(node, prefix: str) -> dict:
@@ -104,20 +141,26 @@ def read_settings(node, changes=None) -> BridgeSettings:
     return BridgeSettings(**values)
 
 
-def check_parameter_change(node, parameters) -> SetParametersResult:
-    """Refuse a bad value at once, naming it; good values take effect at the next configure."""
-    changes = {p.name: p.value for p in parameters}
-    builders = {'limits': ak.JointLimits.from_mapping, 'interlocks': InterlockConfig.from_params,
-                'sim': SimConfig.from_params}
+def check_parameter_change(node, changes: dict, configured: bool) -> None:
+    """Raise ValueError naming the parameter unless ``changes`` {name: value} leave a valid set.
+
+    Nothing may change while ``configured``: every value is read at configure.
+    """
+    if configured and changes:
+        raise ValueError(f'{", ".join(sorted(changes))}: read at configure and the bridge is configured: '
+                         'cleanup first (nothing is taken silently for the next configure)')
+    read_settings(node, changes)
+
+    def group(prefix):
+        return {**prefixed(node, prefix),
+                **{n[len(prefix) + 1:]: v for n, v in changes.items() if n.startswith(prefix + '.')}}
     try:
-        read_settings(node, changes)
-        for prefix, build in builders.items():
-            mine = {n[len(prefix) + 1:]: v for n, v in changes.items() if n.startswith(prefix + '.')}
-            if mine:
-                build({**prefixed(node, prefix), **mine})
-    except (ValueError, TypeError) as exc:
-        return SetParametersResult(successful=False, reason=str(exc))
-    return SetParametersResult(successful=True)
+        limits = ak.JointLimits.from_mapping(group('limits'))
+    except ValueError as error:
+        raise ValueError(f'limits.{error}') from None
+    InterlockConfig.from_params(group('interlocks'), limits)
+    SimConfig.from_params(group('sim'))
+    SerialConfig.from_params(group('serial'))
 
 
 def make_backend(name: str, params: dict, geometry: ak.Geometry | None = None) -> Backend:

@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from acme_common.settings import check_bounds, setting
+
 __all__ = ['Geometry', 'JointLimits', 'HOME_Q', 'motors_to_xy', 'xy_to_motors', 'LIMIT_NAMES', 'KINEMATIC_MODELS',
            'DEFAULT_MODEL']
 
@@ -32,6 +34,10 @@ DEFAULT_MODEL = KINEMATIC_MODELS[0]
 
 #: Thesis home pose (4.3.2): Z retracted, X-Y at the centre of the recommended workspace.
 HOME_Q = np.array([0.076, 0.0275, 0.2395, 0.0, 0.0])
+
+#: Mechanical travel (thesis Table 3-4): Z stroke 76 mm, X-Y carriage 302 x 237 mm, tilts +-10 deg.
+Z_STROKE_M, X_TRAVEL_M, Y_TRAVEL_M, TILT_TRAVEL_RAD = 0.076, 0.302, 0.237, math.radians(10.0)
+_TRAVEL = 'mechanical travel, thesis Table 3-4: Z 76 mm, X 302 mm, Y 237 mm, tilts +-10 deg'
 
 #: Human names of the five limited coordinates, in the order JointLimits checks them.
 LIMIT_NAMES = ('d1 (Z)', 'X (d3)', 'Y (d2)', 'theta4 (tilt B)', 'theta5 (tilt A)')
@@ -125,15 +131,29 @@ class JointLimits:
 
     X and Y are limited on the carriages (d3, d2), not on the CoreXY motors, since the workspace
     is a rectangle in X-Y. Mirrored in ``config/kinematics.yaml`` (a test keeps the two equal).
+    Every limit lies within the mechanical travel (thesis Table 3-4).
+
+    Attributes
+    ----------
+    d1_min_m, d1_max_m : float
+        Z stroke d1 range, m (0 = fully extended, 0.076 = retracted).
+    x_min_m, x_max_m : float
+        Carriage X (d3) range, m.
+    y_min_m, y_max_m : float
+        Carriage Y (d2) range, m.
+    tilt_max_rad : float
+        Largest tilt of either tilt axis (theta4, theta5) either way, rad.
+    tolerance : float
+        Slack for floating-point round-off at the boundary, m or rad.
     """
 
-    d1_min_m: float = 0.0
-    d1_max_m: float = 0.076
-    x_min_m: float = 0.0
-    x_max_m: float = 0.267
-    y_min_m: float = 0.0
-    y_max_m: float = 0.212
-    tilt_max_rad: float = math.radians(10.0)
+    d1_min_m: float = setting(0.0, low=0.0, high=Z_STROKE_M, source=_TRAVEL)
+    d1_max_m: float = setting(0.076, low=0.0, high=Z_STROKE_M, source=_TRAVEL)
+    x_min_m: float = setting(0.0, low=0.0, high=X_TRAVEL_M, source=_TRAVEL)
+    x_max_m: float = setting(0.267, low=0.0, high=X_TRAVEL_M, source=_TRAVEL)
+    y_min_m: float = setting(0.0, low=0.0, high=Y_TRAVEL_M, source=_TRAVEL)
+    y_max_m: float = setting(0.212, low=0.0, high=Y_TRAVEL_M, source=_TRAVEL)
+    tilt_max_rad: float = setting(math.radians(10.0), low=0.0, high=TILT_TRAVEL_RAD, source=_TRAVEL)
     #: Slack for floating-point round-off at the boundary (m or rad).
     tolerance: float = field(default=1e-9)
 
@@ -144,6 +164,7 @@ class JointLimits:
                 raise ValueError(f'{name}_min_m < {name}_max_m expected, got {low} and {high}')
         if not 0.0 < self.tilt_max_rad < math.pi / 2:
             raise ValueError(f'tilt_max_rad in (0, pi/2) expected, got {self.tilt_max_rad}')
+        check_bounds(self)
 
     @classmethod
     def from_mapping(cls, values):

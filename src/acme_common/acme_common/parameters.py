@@ -1,0 +1,161 @@
+"""ROS parameters from the settings' own definitions: descriptors, declaration, checked changes.
+
+Every ACME node declares its parameters here, from :class:`ParameterSpec` s built by
+:func:`specs_of` (a settings dataclass declared with :func:`acme_common.settings.setting`) or by
+hand, so that ``ros2 param describe`` shows each one's description, hard bounds (a
+``FloatingPointRange`` / ``IntegerRange``, and the bounds and their source as
+``additional_constraints``) and read-only flag, and so that a value outside its bounds is refused
+the same way everywhere: at start (:func:`declare` raises ValueError naming the parameter, which
+``acme_common.graph.run_node`` turns into exit status 2) and on set (:func:`on_change`: the
+``SetParametersResult`` gives the reason).
+"""
+from __future__ import annotations
+
+import array
+import dataclasses
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import Any
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType,
+                                SetParametersResult)
+
+from .settings import Bounds, check_value, descriptions, setting_of
+
+__all__ = ['ParameterSpec', 'specs_of', 'descriptor', 'declare', 'on_change', 'plain']
+
+
+@dataclasses.dataclass(frozen=True)
+class ParameterSpec:
+    """One ROS parameter: name, default (a ROS value: bool, int, float, str or a list of one of them),
+    description, hard bounds and whether it is read-only (only read at start-up)."""
+
+    name: str
+    default: Any
+    description: str = ''
+    bounds: Bounds | None = None
+    read_only: bool = False
+
+
+def plain(value: Any) -> Any:
+    """A parameter value as plain Python: tuples and ``array.array`` as lists, numpy scalars as numbers."""
+    if isinstance(value, (tuple, list, array.array)):
+        return [plain(v) for v in value]
+    return value.item() if hasattr(value, 'item') else value
+
+
+def specs_of(cls, prefix: str = '', *, instance=None, name: Callable[[str], str] = lambda field: field,
+             skip: Iterable[str] = (), read_only: bool = False, suffix: str = '') -> list[ParameterSpec]:
+    """A spec per field of the settings dataclass ``cls`` (defaults from ``instance``, else ``cls()``).
+
+    The parameter is ``prefix + name(field)``; ``suffix`` is added to every description (e.g. when
+    the value is read).
+    """
+    instance = cls() if instance is None else instance
+    texts = descriptions(cls)
+    skipped = set(skip)
+    return [ParameterSpec(prefix + name(f.name), plain(getattr(instance, f.name)), (texts[f.name] + suffix).strip(),
+                          setting_of(f).bounds, read_only)
+            for f in dataclasses.fields(cls) if f.name not in skipped]
+
+
+def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
+    """The ROS descriptor of a spec: description, type, read-only, range (scalars bounded on both sides)."""
+    d = ParameterDescriptor(name=spec.name, type=_ros_type(spec.default), description=spec.description,
+                            read_only=spec.read_only, dynamic_typing=spec.default == [])
+    bounds = spec.bounds
+    if bounds is not None:
+        d.additional_constraints = f'hard bounds {bounds.text()}'
+        two_sided = bounds.low is not None and bounds.high is not None
+        if two_sided and not isinstance(bounds.low, tuple) and not isinstance(bounds.high, tuple):
+            if d.type == ParameterType.PARAMETER_INTEGER:
+                d.integer_range = [IntegerRange(from_value=int(bounds.low), to_value=int(bounds.high), step=0)]
+            elif d.type == ParameterType.PARAMETER_DOUBLE:
+                d.floating_point_range = [FloatingPointRange(from_value=float(bounds.low),
+                                                             to_value=float(bounds.high), step=0.0)]
+    return d
+
+
+def declare(node, specs: Sequence[ParameterSpec], groups: Iterable[str] = ()) -> dict[str, Any]:
+    """Declare every spec with its descriptor; the values (overrides first) by name.
+
+    An override (params file, ``-p``) of the default's type is taken (an integer for a float
+    parameter too); one of another type or outside the bounds is refused, as is an override under
+    one of ``groups`` (``'interlocks'`` for ``interlocks.*``) that no spec declares: a misspelt name.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter and what was expected.
+    """
+    overrides = node._parameter_overrides      # rclpy's merged params files and -p values
+    values = {}
+    for spec in specs:
+        value = spec.default
+        if spec.name in overrides:
+            value = _coerce(spec.name, spec.default, plain(overrides[spec.name].value))
+        check_value(spec.name, value, spec.bounds)
+        node.declare_parameter(spec.name, value, descriptor(spec), ignore_override=True)
+        values[spec.name] = value
+    prefixes = tuple(f'{group}.' for group in groups)
+    unknown = sorted(name for name in overrides if name.startswith(prefixes) and not node.has_parameter(name))
+    if unknown:
+        group = next(prefix for prefix in prefixes if unknown[0].startswith(prefix))
+        known = sorted(spec.name[len(group):] for spec in specs if spec.name.startswith(group))
+        raise ValueError(f'{unknown[0]}: unknown parameter; expected {group}<one of {", ".join(known)}>')
+    return values
+
+
+def on_change(node, specs: Sequence[ParameterSpec], apply: Callable[[dict], None]) -> None:
+    """Check every change against its bounds, then ``apply({name: value})``; a ValueError (or TypeError)
+    either raises refuses the whole change with its message as the reason."""
+    by_name = {spec.name: spec for spec in specs}
+
+    def callback(parameters) -> SetParametersResult:
+        changes = {p.name: plain(p.value) for p in parameters}
+        try:
+            for name, value in changes.items():
+                if name in by_name:
+                    check_value(name, value, by_name[name].bounds)
+            apply(changes)
+        except (TypeError, ValueError) as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(callback)
+
+
+_SCALAR_TYPES = ((bool, ParameterType.PARAMETER_BOOL, ParameterType.PARAMETER_BOOL_ARRAY, 'true or false'),
+                 (int, ParameterType.PARAMETER_INTEGER, ParameterType.PARAMETER_INTEGER_ARRAY, 'an integer'),
+                 (float, ParameterType.PARAMETER_DOUBLE, ParameterType.PARAMETER_DOUBLE_ARRAY, 'a number'),
+                 (str, ParameterType.PARAMETER_STRING, ParameterType.PARAMETER_STRING_ARRAY, 'a string'))
+
+
+def _kind(value):
+    """(python type, scalar type, array type, words) of a scalar value."""
+    return next(entry for entry in _SCALAR_TYPES if isinstance(value, entry[0]))
+
+
+def _ros_type(default):
+    if isinstance(default, list):
+        return _kind(default[0])[2] if default else ParameterType.PARAMETER_NOT_SET
+    return _kind(default)[1]
+
+
+def _coerce(name, default, value):
+    """``value`` as the default's type (ints as floats where a float is expected); ValueError otherwise."""
+    if isinstance(default, list):
+        if not isinstance(value, list):
+            raise ValueError(f'{name}: expected a list, got {value!r}')
+        if not default:
+            return value
+        return [_coerce_scalar(f'{name}[{i}]', default[0], v) for i, v in enumerate(value)]
+    return _coerce_scalar(name, default, value)
+
+
+def _coerce_scalar(name, default, value):
+    python_type, _, _, words = _kind(default)
+    if python_type is float and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if python_type in (int, float) and isinstance(value, bool) or not isinstance(value, python_type):
+        raise ValueError(f'{name}: expected {words}, got {value!r}')
+    return value
