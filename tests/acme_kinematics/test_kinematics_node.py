@@ -105,10 +105,12 @@ def test_batch_ipk_gives_per_pose_reachability(graph):
 def test_out_of_range_parameter_is_refused_at_run_time(graph):
     server, _ = graph
     (result,) = server.set_parameters([Parameter('limits.tilt_max_rad', value=3.0)])
-    assert not result.successful and 'tilt_max_rad in (0, pi/2) expected' in result.reason
+    assert not result.successful and 'limits.tilt_max_rad out of range' in result.reason
     assert server.get_parameter('limits.tilt_max_rad').value == pytest.approx(math.radians(10))
+    (result,) = server.set_parameters([Parameter('limits.x_min_m', value=0.3)])
+    assert not result.successful and 'x_min_m < x_max_m expected' in result.reason
     (result,) = server.set_parameters([Parameter('kinematic_model', value='cardan')])
-    assert not result.successful and "kinematic_model: 'cardan' unknown" in result.reason
+    assert not result.successful and "kinematic_model: expected one of ['thesis_table_4_1', 'gimbal']" in result.reason
 
 
 @pytest.mark.parametrize('graph', [GIMBAL_PARAMS], indirect=True)

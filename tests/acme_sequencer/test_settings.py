@@ -38,5 +38,5 @@ def test_bad_values_are_refused_naming_the_parameter(values, match):
 def test_a_file_without_the_section_is_refused(tmp_path):
     path = tmp_path / 's.yaml'
     path.write_text('bridge:\n  ros__parameters: {}\n')
-    with pytest.raises(ValueError, match=r's\.yaml: expected a "sequencer: ros__parameters:" section'):
+    with pytest.raises(ValueError, match=r"s\.yaml: expected a \"/\*\*/sequencer: ros__parameters:\" section"):
         load_settings(path)

@@ -1,7 +1,7 @@
 """ROS parameters from the settings' own definitions: descriptors, declaration, checked changes.
 
-Every ACME node declares its parameters here, from :class:`ParameterSpec` s built by
-:func:`specs_of` (a settings dataclass declared with :func:`acme_common.settings.setting`) or by
+Every ACME node declares its parameters here, from ``acme_common.settings.ParameterSpec`` s built by
+``acme_common.settings.specs_of`` (a settings dataclass declared with :func:`acme_common.settings.setting`) or by
 hand, so that ``ros2 param describe`` shows each one's description, hard bounds (a
 ``FloatingPointRange`` / ``IntegerRange``, and the bounds and their source as
 ``additional_constraints``) and read-only flag, and so that a value outside its bounds is refused
@@ -11,51 +11,15 @@ the same way everywhere: at start (:func:`declare` raises ValueError naming the 
 """
 from __future__ import annotations
 
-import array
-import dataclasses
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType,
                                 SetParametersResult)
 
-from .settings import Bounds, check_value, descriptions, setting_of
+from .settings import ParameterSpec, plain, specs_of
 
-__all__ = ['ParameterSpec', 'specs_of', 'descriptor', 'declare', 'on_change', 'plain']
-
-
-@dataclasses.dataclass(frozen=True)
-class ParameterSpec:
-    """One ROS parameter: name, default (a ROS value: bool, int, float, str or a list of one of them),
-    description, hard bounds and whether it is read-only (only read at start-up)."""
-
-    name: str
-    default: Any
-    description: str = ''
-    bounds: Bounds | None = None
-    read_only: bool = False
-
-
-def plain(value: Any) -> Any:
-    """A parameter value as plain Python: tuples and ``array.array`` as lists, numpy scalars as numbers."""
-    if isinstance(value, (tuple, list, array.array)):
-        return [plain(v) for v in value]
-    return value.item() if hasattr(value, 'item') else value
-
-
-def specs_of(cls, prefix: str = '', *, instance=None, name: Callable[[str], str] = lambda field: field,
-             skip: Iterable[str] = (), read_only: bool = False, suffix: str = '') -> list[ParameterSpec]:
-    """A spec per field of the settings dataclass ``cls`` (defaults from ``instance``, else ``cls()``).
-
-    The parameter is ``prefix + name(field)``; ``suffix`` is added to every description (e.g. when
-    the value is read).
-    """
-    instance = cls() if instance is None else instance
-    texts = descriptions(cls)
-    skipped = set(skip)
-    return [ParameterSpec(prefix + name(f.name), plain(getattr(instance, f.name)), (texts[f.name] + suffix).strip(),
-                          setting_of(f).bounds, read_only)
-            for f in dataclasses.fields(cls) if f.name not in skipped]
+__all__ = ['ParameterSpec', 'specs_of', 'descriptor', 'declare', 'on_change']
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
@@ -63,6 +27,8 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     d = ParameterDescriptor(name=spec.name, type=_ros_type(spec.default), description=spec.description,
                             read_only=spec.read_only, dynamic_typing=spec.default == [])
     bounds = spec.bounds
+    if spec.choices:
+        d.additional_constraints = f'one of {", ".join(map(str, spec.choices))}'
     if bounds is not None:
         d.additional_constraints = f'hard bounds {bounds.text()}'
         two_sided = bounds.low is not None and bounds.high is not None
@@ -93,7 +59,7 @@ def declare(node, specs: Sequence[ParameterSpec], groups: Iterable[str] = ()) ->
         value = spec.default
         if spec.name in overrides:
             value = _coerce(spec.name, spec.default, plain(overrides[spec.name].value))
-        check_value(spec.name, value, spec.bounds)
+        spec.check(value)
         node.declare_parameter(spec.name, value, descriptor(spec), ignore_override=True)
         values[spec.name] = value
     prefixes = tuple(f'{group}.' for group in groups)
@@ -115,7 +81,7 @@ def on_change(node, specs: Sequence[ParameterSpec], apply: Callable[[dict], None
         try:
             for name, value in changes.items():
                 if name in by_name:
-                    check_value(name, value, by_name[name].bounds)
+                    by_name[name].check(value)
             apply(changes)
         except (TypeError, ValueError) as error:
             return SetParametersResult(successful=False, reason=str(error))

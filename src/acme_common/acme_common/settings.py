@@ -15,11 +15,11 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any
 
 __all__ = ['Bounds', 'Setting', 'setting', 'setting_of', 'check_bounds', 'check_value', 'descriptions',
-           'params_file_section', 'flatten']
+           'ParameterSpec', 'specs_of', 'plain', 'params_file_section', 'flatten']
 
 _METADATA_KEY = 'acme_setting'
 
@@ -93,6 +93,48 @@ def setting(default=dataclasses.MISSING, *, low=None, high=None, source='', desc
     bounds = Bounds(low, high, source) if low is not None or high is not None else None
     return dataclasses.field(default=default, default_factory=default_factory,
                              metadata={_METADATA_KEY: Setting(bounds, description)})
+
+
+@dataclasses.dataclass(frozen=True)
+class ParameterSpec:
+    """One node parameter: name, default (a ROS value: bool, int, float, str or a list of one of them),
+    description, hard bounds, the values it may take (``choices``) and whether it is read-only (read
+    only at start-up). :mod:`acme_common.parameters` makes its descriptor and declares it."""
+
+    name: str
+    default: Any
+    description: str = ''
+    bounds: Bounds | None = None
+    read_only: bool = False
+    choices: tuple = ()
+
+    def check(self, value: Any) -> None:
+        """Raise ValueError naming the parameter when ``value`` is outside its bounds or choices."""
+        check_value(self.name, value, self.bounds)
+        if self.choices and value not in self.choices:
+            raise ValueError(f'{self.name}: expected one of {list(self.choices)}, got {value!r}')
+
+
+def plain(value: Any) -> Any:
+    """A value as a parameter takes it: tuples and arrays as lists, numpy scalars as numbers."""
+    if isinstance(value, (tuple, list)) or type(value).__name__ == 'array':
+        return [plain(v) for v in value]
+    return value.item() if hasattr(value, 'item') else value
+
+
+def specs_of(cls, prefix: str = '', *, instance=None, name: Callable[[str], str] = lambda field: field,
+             skip: Iterable[str] = (), read_only: bool = False, suffix: str = '') -> list[ParameterSpec]:
+    """A spec per field of the settings dataclass ``cls`` (defaults from ``instance``, else ``cls()``).
+
+    The parameter is ``prefix + name(field)``; ``suffix`` is added to every description (e.g. when
+    the value is read).
+    """
+    instance = cls() if instance is None else instance
+    texts = descriptions(cls)
+    skipped = set(skip)
+    return [ParameterSpec(prefix + name(f.name), plain(getattr(instance, f.name)), (texts[f.name] + suffix).strip(),
+                          setting_of(f).bounds, read_only)
+            for f in dataclasses.fields(cls) if f.name not in skipped]
 
 
 def setting_of(field: dataclasses.Field) -> Setting:

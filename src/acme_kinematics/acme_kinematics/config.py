@@ -9,12 +9,19 @@ sequencer's dry run, the structural model and the robot description read the sam
 from dataclasses import dataclass
 import pathlib
 
-from .geometry import DEFAULT_MODEL, Geometry, JointLimits
+from acme_common.settings import ParameterSpec
 
-__all__ = ['KinematicsConfig', 'MODEL_PARAMETER', 'load_config', 'parse_config']
+from .geometry import DEFAULT_MODEL, KINEMATIC_MODELS, Geometry, JointLimits
+
+__all__ = ['KinematicsConfig', 'MODEL_PARAMETER', 'MODEL_SPEC', 'load_config', 'parse_config']
 
 #: Name of the ROS parameter that selects the kinematic model (``/**`` section of the file).
 MODEL_PARAMETER = 'kinematic_model'
+#: The parameter every node computing kinematics declares (kinematics, sequencer, state publisher).
+MODEL_SPEC = ParameterSpec(MODEL_PARAMETER, DEFAULT_MODEL,
+                           'The kinematic model of the graph (config/kinematics.yaml\'s /** section): '
+                           'thesis_table_4_1 (Table 4-1 as published) or gimbal (thesis 3.3).',
+                           choices=KINEMATIC_MODELS)
 
 
 @dataclass(frozen=True)

@@ -68,6 +68,15 @@ class Geometry:
     with {TCP} = {5}. The ``gimbal`` model has J4 (a3, -pi/2, 0, theta4 + pi), J5 (0, pi/2, 0, theta5)
     and a fixed {5} -> {TCP} rotation (:attr:`tool_transform`). ``model`` is one of
     :data:`KINEMATIC_MODELS`.
+
+    Attributes
+    ----------
+    d1_offset_m, d2_offset_m, d3_offset_m : float
+        Constant part of the joint offsets d1, d2, d3 of Table 4-1 (17.95, 179.47, 123.9 mm), m.
+    a1_m, a3_m : float
+        Link lengths a1 and a3 of Table 4-1 (37, 75.7 mm), m.
+    model : str
+        The kinematic model, one of :data:`KINEMATIC_MODELS`.
     """
 
     d1_offset_m: float = 0.01795

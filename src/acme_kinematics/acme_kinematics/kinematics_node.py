@@ -6,17 +6,19 @@ Services (relative to the node's namespace):
   kinematics/ipk_batch acme_msgs/BatchInverseKinematics
 Parameters: ``kinematic_model`` (``thesis_table_4_1`` or ``gimbal``), ``limits.*`` (JointLimits
 fields) and ``geometry.*`` (Geometry lengths), normally from config/kinematics.yaml with
-``--ros-args --params-file``. An out-of-range value is refused, at start and at run time, naming
-the parameter.
+``--ros-args --params-file``. Each has a descriptor (``ros2 param describe``; the joint limits' hard
+bounds are the mechanical travel); a value out of range is refused, at start (exit 2) and at run
+time, naming the parameter; a valid change applies at once.
 """
-from dataclasses import fields, replace
+from dataclasses import replace
 import sys
 
 import numpy as np
 from rclpy.node import Node
-from rcl_interfaces.msg import SetParametersResult
 
 import acme_kinematics as ak
+from acme_common.parameters import declare, on_change
+from acme_common.settings import specs_of
 from acme_common.conversions import (joint_state_to_vector, joint_vector_to_state, matrix_to_pose,
                                       pose_to_matrix, poses_to_matrices)
 from acme_common.graph import run_node
@@ -36,22 +38,15 @@ class KinematicsNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('kinematics', **kwargs)
-        defaults = {group: cls() for group, cls in _GROUPS.items()}
-        for group, cls in _GROUPS.items():
-            for f in fields(cls):
-                if f.name not in ('tolerance', 'model'):
-                    self.declare_parameter(f'{group}.{f.name}', float(getattr(defaults[group], f.name)))
-        self.declare_parameter(ak.MODEL_PARAMETER, ak.DEFAULT_MODEL)
-        self._limits, self._geometry = self._build(self._parameter_values())
-        self.add_on_set_parameters_callback(self.parameters_callback)
+        specs = (specs_of(ak.JointLimits, 'limits.', skip=('tolerance',))
+                 + specs_of(ak.Geometry, 'geometry.', skip=('model',)) + [ak.MODEL_SPEC])
+        self._values = declare(self, specs, groups=tuple(_GROUPS))
+        self._limits, self._geometry = self._build(self._values)
+        on_change(self, specs, self._apply)
         self.create_service(ForwardKinematics, 'kinematics/fpk', self.fpk_callback)
         self.create_service(InverseKinematics, 'kinematics/ipk', self.ipk_callback)
         self.create_service(BatchInverseKinematics, 'kinematics/ipk_batch', self.ipk_batch_callback)
         self.get_logger().info(f'kinematics ready: model {self._geometry.model}, {self._limits}')
-
-    def _parameter_values(self):
-        return {p.name: p.value for p in self._parameters.values()
-                if p.name.split('.')[0] in _GROUPS or p.name == ak.MODEL_PARAMETER}
 
     @staticmethod
     def _build(values):
@@ -61,24 +56,16 @@ class KinematicsNode(Node):
             prefix = group + '.'
             group_values = {k[len(prefix):]: v for k, v in values.items() if k.startswith(prefix)}
             try:
-                built[group] = cls(**{k: float(v) for k, v in group_values.items()})
+                built[group] = cls(**group_values)
             except (TypeError, ValueError) as error:
                 raise ValueError(f'parameters {group}.*: {error}') from error
-        model = values.get(ak.MODEL_PARAMETER, ak.DEFAULT_MODEL)
-        if model not in ak.KINEMATIC_MODELS:
-            raise ValueError(f'parameter {ak.MODEL_PARAMETER}: {model!r} unknown, expected one of '
-                             f'{list(ak.KINEMATIC_MODELS)}')
-        return built['limits'], replace(built['geometry'], model=model)
+        return built['limits'], replace(built['geometry'], model=values[ak.MODEL_PARAMETER])
 
-    def parameters_callback(self, parameters):
-        """Accept new limits/geometry only if the resulting set is valid."""
-        values = self._parameter_values()
-        values.update({p.name: p.value for p in parameters})
-        try:
-            self._limits, self._geometry = self._build(values)
-        except ValueError as error:
-            return SetParametersResult(successful=False, reason=str(error))
-        return SetParametersResult(successful=True)
+    def _apply(self, changes):
+        """Take new limits/geometry at once, only if the resulting set is valid (else ValueError)."""
+        values = {**self._values, **changes}
+        self._limits, self._geometry = self._build(values)
+        self._values = values
 
     def fpk_callback(self, request, response):
         """TCP pose of one joint state."""

@@ -36,7 +36,17 @@ def _require_positive(instance):
 
 @dataclass(frozen=True)
 class ActuatorSpeeds:
-    """Speed and acceleration limits the plan assumes (thesis 3.7; defaults match the sim bridge)."""
+    """Speed and acceleration limits the plan assumes (thesis 3.7; defaults match the sim bridge).
+
+    Attributes
+    ----------
+    xy_motor_speed_m_s, xy_motor_accel_m_s2 : float
+        CoreXY motor belt speed (thesis 3.7: 62 mm/s), m/s, and acceleration, m/s^2.
+    z_speed_m_s, z_accel_m_s2 : float
+        Z actuator speed (6-10 mm/s), m/s, and acceleration, m/s^2.
+    tilt_speed_rad_s, tilt_accel_rad_s2 : float
+        Tilt speed (5.5 rev/min), rad/s, and acceleration, rad/s^2.
+    """
 
     xy_motor_speed_m_s: float = 0.062
     xy_motor_accel_m_s2: float = 0.5

@@ -27,7 +27,6 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
-from rcl_interfaces.msg import SetParametersResult
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 from unique_identifier_msgs.msg import UUID
@@ -36,6 +35,7 @@ import acme_kinematics as ak
 from acme_msgs.action import Drill, DrillSequence, MoveTo
 from acme_common.conversions import joint_state_to_vector
 from acme_common.graph import run_node
+from acme_common.parameters import declare, on_change
 from acme_common.joints import COREXY_A, COREXY_B, JOINT_NAMES, TILT_A, TILT_B, Z
 from acme_msgs.msg import (AvcTelemetry, CellHandshake, ClampForce, HoleResult as HoleResultMsg, MachineState,
                               ToolState, VacuumState)
@@ -46,7 +46,7 @@ from .journal import HoleJournal
 from .planning import ActuatorSpeeds, retract_d1_m
 from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
-from .settings import SequencerSettings, software_version
+from .settings import SequencerSettings, parameter_specs, software_version
 from .validation import JobRequest, MachineLimits, check_request, planned_normality_error, validate_job
 
 __all__ = ['SequencerNode', 'feedback_for', 'hole_result_msg', 'main']
@@ -132,19 +132,16 @@ class SequencerNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('sequencer', **kwargs)
-        for name, value in SequencerSettings().as_parameters().items():
-            self.declare_parameter(name, value)
-        self.settings = SequencerSettings.from_mapping(
-            {name: self.get_parameter(name).value for name in SequencerSettings().as_parameters()})
         #: Joint limits and the bridge's interlocks every goal is validated against (config/*.yaml).
         self.limits = MachineLimits.from_config()
         # The kinematic model of the graph (kinematics.yaml's /** section, or -p kinematic_model:=...).
-        model = self.declare_parameter(ak.MODEL_PARAMETER, self.limits.geometry.model).value
-        if model not in ak.KINEMATIC_MODELS:
-            raise ValueError(f'parameter {ak.MODEL_PARAMETER}: {model!r} unknown, expected one of '
-                             f'{list(ak.KINEMATIC_MODELS)}')
-        self.limits = replace(self.limits, geometry=replace(self.limits.geometry, model=model))
-        self.add_on_set_parameters_callback(self.parameters_callback)
+        specs = parameter_specs() + [replace(ak.MODEL_SPEC, default=self.limits.geometry.model,
+                                             read_only=True)]
+        values = declare(self, specs, groups=('speeds',))
+        self.settings = SequencerSettings.from_mapping(
+            {name: value for name, value in values.items() if name != ak.MODEL_PARAMETER})
+        self.limits = replace(self.limits, geometry=replace(self.limits.geometry, model=values[ak.MODEL_PARAMETER]))
+        on_change(self, specs, self._take_settings)
         self._plant = _PlantView()
         self._goal_lock = threading.Lock()
         self._active_job = None
@@ -208,18 +205,13 @@ class SequencerNode(Node):
         self.get_logger().info('cancel requested: drill off, Z retract, record the hole')
         return CancelResponse.ACCEPT
 
-    def parameters_callback(self, parameters):
-        """Take new settings between jobs, only if valid (the reason names the parameter)."""
+    def _take_settings(self, changes):
+        """Take new settings between jobs, only if valid (ValueError naming the parameter)."""
         if self._active_job is not None:
-            return SetParametersResult(successful=False, reason=f'job {self._active_job!r} is running: '
-                                                                'settings change between jobs')
+            raise ValueError(f'job {self._active_job!r} is running: settings change between jobs')
         values = {name: self.get_parameter(name).value for name in SequencerSettings().as_parameters()}
-        values.update({p.name: p.value for p in parameters})
-        try:
-            self.settings = SequencerSettings.from_mapping(values)
-        except ValueError as error:
-            return SetParametersResult(successful=False, reason=str(error))
-        return SetParametersResult(successful=True)
+        values.update(changes)
+        self.settings = SequencerSettings.from_mapping(values)
 
     def confirm_placement_callback(self, request, response):
         """Confirm that ACME is placed on the panel (only while the sequence waits for it)."""

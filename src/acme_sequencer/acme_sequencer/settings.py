@@ -11,9 +11,14 @@ from pathlib import Path
 
 import yaml
 
+from acme_common.settings import check_bounds, params_file_section, setting, specs_of
+from acme_hw_bridge.interlocks import MAX_CLAMP_FORCE_N
+from acme_kinematics import MODEL_PARAMETER
+
 from .planning import ActuatorSpeeds, CycleParams
 
-__all__ = ['RETRACT_MODES', 'SequencerSettings', 'load_settings', 'default_journal_dir', 'software_version']
+__all__ = ['RETRACT_MODES', 'SequencerSettings', 'load_settings', 'parameter_specs', 'default_journal_dir',
+           'software_version']
 
 _DRILL_END_MODES = ('time', 'feed_sensor')
 #: Retract heights between holes: ``clearance`` (clearance_m above the panel), ``safe``
@@ -99,8 +104,12 @@ class SequencerSettings:
         For the order and the time estimate (defaults match the sim bridge).
     """
 
-    clamp_force_threshold_n: float = 700.0
-    clamp_force_margin: float = 1.1
+    clamp_force_threshold_n: float = setting(700.0, low=700.0, high=MAX_CLAMP_FORCE_N,
+                                             source="thesis Table 3-2: 700 N required; at most the bridge's "
+                                                    "maximum clamp force (Table 3-4)")
+    clamp_force_margin: float = setting(1.1, low=1.0, high=MAX_CLAMP_FORCE_N / 700.0,
+                                        source='the press target threshold x margin stays within the maximum '
+                                               'clamp force')
     clamp_timeout_s: float = 5.0
     press_overtravel_m: float = 0.003
     clearance_m: float = 0.003
@@ -136,6 +145,11 @@ class SequencerSettings:
                     raise ValueError(f'{f.name}: expected an integer >= 1, got {value!r}')
         if self.clamp_force_margin < 1.0:
             raise ValueError(f'clamp_force_margin: expected >= 1, got {self.clamp_force_margin}')
+        check_bounds(self)
+        if self.clamp_force_threshold_n * self.clamp_force_margin > MAX_CLAMP_FORCE_N:
+            raise ValueError(f'clamp_force_margin: expected clamp_force_threshold_n x clamp_force_margin <= '
+                             f'{MAX_CLAMP_FORCE_N:g} N (the maximum clamp force), got '
+                             f'{self.clamp_force_threshold_n} x {self.clamp_force_margin}')
         if self.drill_end not in _DRILL_END_MODES:
             raise ValueError(f'drill_end: expected one of {_DRILL_END_MODES}, got {self.drill_end!r}')
         if self.retract not in RETRACT_MODES:
@@ -183,7 +197,7 @@ class SequencerSettings:
 
 
 def load_settings(path, node_name='sequencer'):
-    """Settings from a ROS params file (``<node>:`` or ``/**/<node>:`` then ``ros__parameters:``).
+    """Settings from a ROS params file: the node's sections in any namespace (``/**/<node>``, ...).
 
     Nested keys flatten with dots (``speeds: {z_speed_m_s: ..}`` is ``speeds.z_speed_m_s``).
     """
@@ -192,26 +206,18 @@ def load_settings(path, node_name='sequencer'):
         document = yaml.safe_load(path.read_text()) or {}
     except (OSError, yaml.YAMLError) as error:
         raise ValueError(f'{path}: cannot read the sequencer settings ({error})') from error
-    for key in (node_name, f'/**/{node_name}', f'/**/**/{node_name}'):
-        if isinstance(document.get(key), dict):
-            params = document[key].get('ros__parameters', {})
-            break
-    else:
-        raise ValueError(f'{path}: expected a "{node_name}: ros__parameters:" section, got keys {sorted(document)}')
+    params = params_file_section(document, node_name, str(path))
+    params.pop(MODEL_PARAMETER, None)       # a /** section's kinematic model is the graph's, not a setting
     try:
-        return SequencerSettings.from_mapping(_flatten(params))
+        return SequencerSettings.from_mapping(params)
     except ValueError as error:
         raise ValueError(f'{path}: {error}') from None
 
 
-def _flatten(mapping, prefix=''):
-    flat = {}
-    for key, value in mapping.items():
-        if isinstance(value, dict):
-            flat.update(_flatten(value, f'{prefix}{key}.'))
-        else:
-            flat[f'{prefix}{key}'] = value
-    return flat
+def parameter_specs():
+    """The sequencer node's parameters: every setting, ``speeds.*`` for the planning speeds."""
+    return (specs_of(SequencerSettings, skip=('speeds',), suffix=' Taken between jobs.')
+            + specs_of(ActuatorSpeeds, 'speeds.', suffix=' Taken between jobs.'))
 
 
 def _coerce(name, kind, value):
