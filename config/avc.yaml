@@ -2,7 +2,7 @@
 # also read by `acme-avc-compare`. SI units. Limits may not exceed the H2W NCM01-19-050-2I rating
 # (66.8 N peak, 22.3 N continuous, +-3.2 mm); gains that destabilise the loop on the structural
 # model are refused at start-up with the unstable pole.
-avc:
+/**/avc:
   ros__parameters:
     mode: sim                     # sim: lockstep with the structural model; live: real-time loop
     rate_hz: 5000.0               # control loop rate

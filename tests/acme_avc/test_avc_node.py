@@ -115,7 +115,7 @@ def test_unstable_gain_refused_at_start(graph):
 
 def test_limit_beyond_rating_refused_at_start(graph):
     context, _, _ = graph
-    with pytest.raises(ValueError, match='limits.continuous_force_n = 30.0 is beyond the actuator rating 22.3'):
+    with pytest.raises(ValueError, match=r'limits.continuous_force_n: expected <= 22.3 \(the H2W NCM01-19-050-2I'):
         AvcNode(namespace=NAMESPACE, context=context,
                 parameter_overrides=FAST + [Parameter('limits.continuous_force_n', value=30.0)])
 

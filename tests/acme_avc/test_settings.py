@@ -14,9 +14,9 @@ def test_config_file_matches_the_defaults():
 
 
 @pytest.mark.parametrize('overrides, message', [
-    ({'rate_hz': 100.0}, r'rate_hz: value in \[500.0, 50000.0\]'),
-    ({'mode': 'fast'}, "mode: one of"),
-    ({'limits.stroke_m': 0.005}, 'limits.stroke_m = 0.005 is beyond the actuator rating 0.0032'),
+    ({'rate_hz': 100.0}, r'rate_hz: expected >= 500, got 100\.0'),
+    ({'mode': 'fast'}, r"mode: expected one of \['sim', 'live'\]"),
+    ({'limits.stroke_m': 0.005}, r'limits.stroke_m: expected <= 0.0032 \(the H2W NCM01-19-050-2I rating'),
     ({'gain': 1.0}, "unknown parameter 'gain'"),
     ({'sensors.latency_samples': 0}, 'latency_samples: integer >= 1'),
     ({'engage_on_drill': 1}, 'engage_on_drill: true/false'),

@@ -543,6 +543,7 @@ def test_deactivate_retracts_and_reactivate_resumes(graph):
 def serial_graph(tmp_path):
     """(Graph, devices): the bridge on its serial backend, the emulated devices on real ptys, a panel under the nose."""
     import dataclasses
+    from acme_hw_bridge.serial.config import _param as serial_parameter
     from acme_hw_bridge.serial.emulators.testing import emulated_machine
 
     with emulated_machine(tmp_path, dynamixel_homing_speed=FAST_HOMING) as devices:
@@ -551,7 +552,7 @@ def serial_graph(tmp_path):
         for field in dataclasses.fields(devices.config):
             value = getattr(devices.config, field.name)
             plain = list(value) if isinstance(value, tuple) else getattr(value, 'item', lambda: value)()
-            params[f'serial.{field.name}'] = plain     # ROS parameters take no numpy scalars
+            params[serial_parameter(field.name)] = plain     # ROS parameters take no numpy scalars
         # Real time on a shared, loaded host: staleness is tested on the sim; on the serial path the
         # command paths and the board's guarantees.
         graph = Graph({'backend': 'serial', 'interlocks.state_timeout_s': 2.0, 'interlocks.load_cell_timeout_s': 2.0,

@@ -17,7 +17,8 @@ Run: ``acme-avc --ros-args -r __ns:=/acme --params-file config/avc.yaml`` (or ``
 - Publishes ``avc/telemetry`` (acme_msgs/AvcTelemetry: with the spindle frequency the
   feedforward tracks, its lock, and the gravity fed forward) at ``telemetry_rate_hz`` and
   ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at a tenth of it and on every supervisor trip.
-- Parameters from config/avc.yaml, validated at start-up and on every change: a limit beyond the
+- Parameters from config/avc.yaml (``settings.PARAMETERS``: descriptors with the bounds, those read
+  only at start-up read-only), validated at start-up and on every change: a limit beyond the
   actuator's rating or gains that destabilise the loop on the model are refused with the reason.
 """
 import math
@@ -25,12 +26,12 @@ import sys
 import threading
 
 from rclpy.node import Node
-from rcl_interfaces.msg import SetParametersResult
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
 from acme_common.graph import run_node
+from acme_common.parameters import declare, on_change
 from acme_common.joints import JOINT_NAMES, TILT_A, TILT_B
 from acme_msgs.msg import AvcTelemetry, ToolState
 
@@ -38,13 +39,11 @@ from .actuator import damper_gravity_m_s2
 
 from .live_loop import LiveLoop
 from .loop import build_sim_loop
-from .settings import DEFAULTS, AvcSettings, build_controllers, build_plant
+from .settings import PARAMETERS, AvcSettings, build_controllers, build_plant
 
 #: A change of gravity along the axis smaller than this is not sent to the loop, m/s^2 (0.3 mN on the mass).
 _GRAVITY_STEP_M_S2 = 1e-3
 
-_RESTART_ONLY = ('mode', 'rate_hz', 'sim_load_case', 'limits.', 'sensors.', 'supervisor.', 'telemetry_rate_hz',
-                 'live.')
 
 
 class AvcNode(Node):
@@ -52,10 +51,7 @@ class AvcNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('avc', **kwargs)
-        for name, default in DEFAULTS.items():
-            self.declare_parameter(name, default)
-        self._settings = AvcSettings.from_flat(
-            {name: self.get_parameter(name).value for name in DEFAULTS})
+        self._settings = AvcSettings.from_flat(declare(self, PARAMETERS))
         values = self._settings.values
         self._plant = build_plant(self._settings)
         controller = self._build_controller(self._settings)
@@ -72,7 +68,7 @@ class AvcNode(Node):
         self.create_service(SetBool, 'avc/enable', self._enable_callback)
         self._telemetry_count = 0
         self.create_timer(1.0 / values['telemetry_rate_hz'], self._telemetry_callback)
-        self.add_on_set_parameters_callback(self._parameters_callback)
+        on_change(self, PARAMETERS, self._take_settings)
         if self._live:
             self._loop = LiveLoop(self._settings)
             self._thread = threading.Thread(target=self._report_live_start, name='avc_loop_start', daemon=True)
@@ -144,26 +140,17 @@ class AvcNode(Node):
     def _apply_engagement(self, clear_trip):
         self._loop.set_engaged(self._enabled or self._drill_on, clear_trip=clear_trip)
 
-    def _parameters_callback(self, params):
-        """Validate a parameter change; gains are swapped into the running loop, others need a restart."""
-        changes = {p.name: p.value for p in params}
-        restart = [name for name in changes if any(name == r or name.startswith(r) for r in _RESTART_ONLY)
-                   and name in DEFAULTS]
-        if restart:
-            return SetParametersResult(successful=False,
-                                       reason=f'{", ".join(restart)}: takes effect only at start-up (restart the node)')
-        try:
-            settings = AvcSettings.from_flat({**self._settings.values, **changes})
-            controller = self._build_controller(settings)
-        except ValueError as error:
-            return SetParametersResult(successful=False, reason=str(error))
+    def _take_settings(self, changes):
+        """Validate a change (ValueError refuses it) and swap the gains into the running loop; what is
+        only read at start-up is read-only."""
+        settings = AvcSettings.from_flat({**self._settings.values, **changes})
+        controller = self._build_controller(settings)
         self._settings = settings
         if self._live:
             self._loop.replace_settings(settings)
         else:
             self._loop.replace_controller(controller)
         self.get_logger().info(f'avc: controller now {controller.name} {controller.params()}')
-        return SetParametersResult(successful=True)
 
     def _telemetry_callback(self):
         """Publish the loop's figures since the last tick; diagnostics every tenth tick and on a trip."""

@@ -1,10 +1,10 @@
 """Settings of the vibration control (config/avc.yaml) and the controllers they build, validated.
 
-``config/avc.yaml`` is a ROS params file (``avc: ros__parameters: ...``); nested groups become
+``config/avc.yaml`` is a ROS params file (``/**/avc: ros__parameters: ...``); nested groups become
 dotted parameter names (``limits.peak_force_n``), which is the form :meth:`AvcSettings.from_flat`
 takes, so the node and the command line share one reader. Refused, with the reason:
 
-- unknown names, wrong types, non-positive rates;
+- unknown names, wrong types, values outside the bounds of :data:`PARAMETERS`;
 - a limit beyond the actuator's rating (:meth:`VcaLimits.check_against`);
 - gains that make the loop unstable on the structural model (:func:`check_stability`: the closed
   loop's largest pole, with the sensor latency, must lie inside the unit circle).
@@ -16,6 +16,8 @@ import os
 import numpy as np
 import yaml
 
+from acme_common.settings import Bounds, ParameterSpec, params_file_section
+
 from .actuator import H2W_NCM01_19_050_2I, VcaLimits
 from .closed_loop import CoupledPlant, UnstableLoopError, linear_loop
 from .controllers import CONTROLLER_KINDS, build_controller
@@ -26,69 +28,103 @@ from .spindle import SpindleTracker
 from .structure import StructuralModel
 from .supervisor import SupervisorSettings
 
-__all__ = ['AvcSettings', 'DEFAULTS', 'load_settings', 'check_stability', 'build_plant', 'build_controllers',
+__all__ = ['AvcSettings', 'PARAMETERS', 'DEFAULTS', 'load_settings', 'check_stability', 'build_plant', 'build_controllers',
            'secondary_path']
-
-#: Every parameter with its default (flat, dotted names as ROS parameters).
-DEFAULTS = {
-    'mode': 'sim',
-    'rate_hz': 5000.0,
-    'telemetry_rate_hz': 50.0,
-    'controller': 'velocity_fb_tone_ff',
-    'spindle_frequency_hz': 70.18,
-    'spindle_source': 'estimated',
-    'spindle.band_hz': [45.0, 110.0],
-    'sim_load_case': 'drilling',
-    'sim_real_time_factor': 0.0,
-    'engage_on_drill': True,
-    'gravity_base_m_s2': [0.0, 0.0, -9.80665],
-    'live.cpu': -1,
-    'live.priority': 80,
-    'live.spin_fraction': 0.6,
-    'live.stall_periods': 50,
-    'live.start_timeout_s': 60.0,
-    'live.sim_plant': 'nominal',
-    'live.wake_latency_us': -1,
-    'limits.peak_force_n': 66.8,
-    'limits.continuous_force_n': 22.3,
-    'limits.thermal_window_s': 1.0,
-    'limits.stroke_m': 0.0032,
-    'sensors.accel_noise_m_s2_rms': 0.1,
-    'sensors.position_noise_m_rms': 1.0e-6,
-    'sensors.latency_samples': 1,
-    'thesis_pp.kp_vib_kg': 2.4,
-    'thesis_pp.kp_pos_n_m': 300.0,
-    'velocity_fb.damping_n_s_m': 450.0,
-    'velocity_fb.centring_n_m': 156.25,
-    'velocity_fb.centring_damping_n_s_m': 15.625,
-    'velocity_fb.highpass_hz': 4.8,
-    'velocity_fb.stroke_rate_hz': 300.0,
-    'velocity_fb.accel_highpass_hz': 2.0,
-    'velocity_fb.centring_integral_n_m_s': 3000.0,
-    'velocity_fb.integral_limit_n': 5.0,
-    'velocity_fb.warmup_s': 0.3,
-    'tone_ff.convergence_s': [0.08, 0.25, 0.5],
-    'tone_ff.force_budget_rms_n': 21.5,
-    'tone_ff.delay_factor': 15.0,
-    'tone_ff.budget_window_s': 0.2,
-    'tone_ff.harmonics': [1, 2, 3],
-    'tone_ff.leakage_s': 5.0,
-    'tone_ff.design_set': 'robust',
-    'supervisor.ramp_s': 0.05,
-    'supervisor.growth_window_s': 0.05,
-    'supervisor.growth_ratio': 1.5,
-    'supervisor.growth_windows': 4,
-    'supervisor.growth_floor_m_s2': 1.0,
-    'supervisor.accel_rms_limit_m_s2': 60.0,
-    'supervisor.stop_hits_per_s': 20,
-    'supervisor.stale_samples': 10,
-    'supervisor.overruns_per_s': 500,
-}
 
 _MODES = ('sim', 'live')
 _SIM_CASES = ('drilling', 'sine', 'step', 'none')
 _SPINDLE_SOURCES = ('estimated', 'told')
 _DESIGN_SETS = ('robust', 'nominal')
+_VCA = H2W_NCM01_19_050_2I
+_VCA_RATING = 'the H2W NCM01-19-050-2I rating (66.8 N peak, 22.3 N continuous, +-3.2 mm)'
+_START = ' Read at start-up: read-only (restart the node).'
+
+
+def _spec(name, default, description, low=None, high=None, source='', choices=(), start_only=False):
+    bounds = Bounds(low, high, source) if low is not None or high is not None else None
+    return ParameterSpec(name, default, description + (_START if start_only else ''), bounds, start_only, choices)
+
+
+#: Every parameter of the avc node (flat, dotted names as ROS parameters): default, description,
+#: bounds, choices; those only read at start-up are read-only. Gains change while the loop runs.
+PARAMETERS = (
+    _spec('mode', 'sim', 'sim: lockstep with the structural model; live: the real-time loop process.',
+          choices=_MODES, start_only=True),
+    _spec('rate_hz', 5000.0, 'Control loop rate, Hz.', 500.0, 50000.0, start_only=True),
+    _spec('telemetry_rate_hz', 50.0, 'avc/telemetry and /diagnostics rate, Hz.', 1.0, 1000.0, start_only=True),
+    _spec('controller', 'velocity_fb_tone_ff', 'The controller that runs.', choices=CONTROLLER_KINDS),
+    _spec('spindle_frequency_hz', 70.18, 'Drill speed when told (thesis 4.4.2: 70.18 Hz measured, 83.3 nominal), Hz.',
+          1.0, 1000.0),
+    _spec('spindle_source', 'estimated', 'estimated: tracked from the accelerometer; told: spindle_frequency_hz.',
+          choices=_SPINDLE_SOURCES),
+    _spec('spindle.band_hz', [45.0, 110.0], 'Range the spindle fundamental may take [low, high], Hz.', 1.0, 400.0),
+    _spec('sim_load_case', 'drilling', 'Sim mode load while engaged.', choices=_SIM_CASES, start_only=True),
+    _spec('sim_real_time_factor', 0.0, 'Sim pacing: 0 = as fast as possible, 1 = real time.', 0.0, 1e6),
+    _spec('engage_on_drill', True, 'Engage while tool_state.drill_on (avc/enable works too).'),
+    _spec('gravity_base_m_s2', [0.0, 0.0, -9.80665], 'Gravity in {0} (with the tilts of joint_states it gives the '
+          "moving mass's weight along the damper axis), m/s^2."),
+    _spec('live.cpu', -1, 'Core the live loop is pinned to: -1 = the first isolated core, else the last.',
+          start_only=True),
+    _spec('live.priority', 80, 'SCHED_FIFO priority of the live loop (0: SCHED_OTHER).', 0, 99, start_only=True),
+    _spec('live.spin_fraction', 0.6, 'Fraction of each period spent spinning to the deadline.', 0.0, 0.8,
+          source='a SCHED_FIFO task busy > 95 % of a second is throttled for 50 ms', start_only=True),
+    _spec('live.stall_periods', 50, 'No period for this long: amplifier off, loop killed, fault latched.', 2, 10000,
+          start_only=True),
+    _spec('live.start_timeout_s', 60.0, 'The loop process must run this long after the node starts, s.', 1.0, 600.0,
+          start_only=True),
+    _spec('live.sim_plant', 'nominal', 'Plant-set variant the simulated damper of the live loop runs on.',
+          start_only=True),
+    _spec('live.wake_latency_us', -1, '>= 0: while the loop runs no core idles deeper than this (PM QoS), us; '
+          '-1: off.', -1, 100000, start_only=True),
+    _spec('limits.peak_force_n', 66.8, 'Largest coil force, N.', 0.0, _VCA.peak_force_n, _VCA_RATING,
+          start_only=True),
+    _spec('limits.continuous_force_n', 22.3, 'Largest RMS coil force over thermal_window_s, N.', 0.0,
+          _VCA.continuous_force_n, _VCA_RATING, start_only=True),
+    _spec('limits.thermal_window_s', 1.0, 'Window of the RMS force limit, s.', start_only=True),
+    _spec('limits.stroke_m', 0.0032, 'Largest moving-mass excursion either way, m.', 0.0, _VCA.stroke_m, _VCA_RATING,
+          start_only=True),
+    _spec('sensors.accel_noise_m_s2_rms', 0.1, 'Accelerometer noise over the loop bandwidth, m/s^2 RMS.',
+          start_only=True),
+    _spec('sensors.position_noise_m_rms', 1.0e-6, 'Moving-mass position sensor noise, m RMS.', start_only=True),
+    _spec('sensors.latency_samples', 1, 'Delay from sampling to use, loop samples (>= 1).', start_only=True),
+    _spec('thesis_pp.kp_vib_kg', 2.4, 'thesis_pp: acceleration gain (thesis chapter 5), kg.'),
+    _spec('thesis_pp.kp_pos_n_m', 300.0, 'thesis_pp: moving-mass centring gain, N/m.'),
+    _spec('velocity_fb.damping_n_s_m', 450.0, 'velocity_fb: sky-hook damping, N s/m.'),
+    _spec('velocity_fb.centring_n_m', 156.25, 'velocity_fb: stroke centring stiffness, N/m.'),
+    _spec('velocity_fb.centring_damping_n_s_m', 15.625, 'velocity_fb: stroke centring damping, N s/m.'),
+    _spec('velocity_fb.highpass_hz', 4.8, 'velocity_fb: high-pass of the integrated velocity, Hz.'),
+    _spec('velocity_fb.stroke_rate_hz', 300.0, 'velocity_fb: bandwidth of the stroke-rate estimate, Hz.'),
+    _spec('velocity_fb.accel_highpass_hz', 2.0, 'velocity_fb: high-pass before the integrator (offsets, drift, '
+          'gravity leave no force), Hz.'),
+    _spec('velocity_fb.centring_integral_n_m_s', 3000.0, 'velocity_fb: integral stroke centring (gravity on the '
+          'moving mass when tilted), N/(m s).'),
+    _spec('velocity_fb.integral_limit_n', 5.0, 'velocity_fb: anti-windup, largest force of the integral term, N.'),
+    _spec('velocity_fb.warmup_s', 0.3, 'velocity_fb: output ramped in while the high-pass settles on engaging, s.'),
+    _spec('tone_ff.convergence_s', [0.08, 0.25, 0.5], 'tone_ff: convergence time per harmonic, s.'),
+    _spec('tone_ff.force_budget_rms_n', 21.5, 'tone_ff: RMS force feedback and feedforward may use together, N.',
+          0.0, _VCA.continuous_force_n, _VCA_RATING),
+    _spec('tone_ff.delay_factor', 15.0, "tone_ff: convergence time >= this x the secondary path's group delay."),
+    _spec('tone_ff.budget_window_s', 0.2, "tone_ff: averaging of the feedback's share of the budget, s."),
+    _spec('tone_ff.harmonics', [1, 2, 3], 'tone_ff: spindle harmonics cancelled.'),
+    _spec('tone_ff.leakage_s', 5.0, 'tone_ff: weights nothing sustains fade with this time constant, s.'),
+    _spec('tone_ff.design_set', 'robust', 'tone_ff: gain schedule designed over the plant set (robust) or the '
+          'model only (nominal).', choices=_DESIGN_SETS),
+    _spec('supervisor.ramp_s', 0.05, 'Supervisor: force ramp on engaging and on a trip, s.', start_only=True),
+    _spec('supervisor.growth_window_s', 0.05, 'Supervisor: window of the growth detector, s.', start_only=True),
+    _spec('supervisor.growth_ratio', 1.5, 'Supervisor: RMS growth per window that counts as growing (> 1).',
+          start_only=True),
+    _spec('supervisor.growth_windows', 4, 'Supervisor: growing windows in a row that trip.', start_only=True),
+    _spec('supervisor.growth_floor_m_s2', 1.0, 'Supervisor: RMS below which growth is ignored, m/s^2.',
+          start_only=True),
+    _spec('supervisor.accel_rms_limit_m_s2', 60.0, 'Supervisor: RMS acceleration that trips, m/s^2.',
+          start_only=True),
+    _spec('supervisor.stop_hits_per_s', 20, 'Supervisor: stroke end-stop hits a second that trip.', start_only=True),
+    _spec('supervisor.stale_samples', 10, 'Supervisor: samples without fresh sensor data that trip.', start_only=True),
+    _spec('supervisor.overruns_per_s', 500, 'Supervisor: missed deadlines a second that trip (one costs a period '
+          'of delay).', start_only=True),
+)
+#: Every parameter with its default (flat, dotted names as ROS parameters).
+DEFAULTS = {spec.name: spec.default for spec in PARAMETERS}
 
 
 def _group(flat, prefix):
@@ -136,34 +172,18 @@ class AvcSettings:
 
     def _check(self):
         v = self.values
-        if v['mode'] not in _MODES:
-            raise ValueError(f'mode: one of {_MODES} expected, got {v["mode"]!r}')
-        if v['controller'] not in CONTROLLER_KINDS:
-            raise ValueError(f'controller: one of {CONTROLLER_KINDS} expected, got {v["controller"]!r}')
-        if v['spindle_source'] not in _SPINDLE_SOURCES:
-            raise ValueError(f'spindle_source: one of {_SPINDLE_SOURCES} expected, got {v["spindle_source"]!r}')
-        if v['tone_ff.design_set'] not in _DESIGN_SETS:
-            raise ValueError(f'tone_ff.design_set: one of {_DESIGN_SETS} expected, got {v["tone_ff.design_set"]!r}')
+        for spec in PARAMETERS:
+            spec.check(v[spec.name])
         band = v['spindle.band_hz']
-        if len(band) != 2 or not all(isinstance(f, (int, float)) for f in band) or not 1.0 <= band[0] < band[1] <= 400.0:
+        if len(band) != 2 or not band[0] < band[1]:
             raise ValueError(f'spindle.band_hz: [low, high] with 1 <= low < high <= 400 Hz expected, got {band!r}')
         gravity = v['gravity_base_m_s2']
         if len(gravity) != 3 or not all(isinstance(g, (int, float)) and math.isfinite(g) for g in gravity):
             raise ValueError(f'gravity_base_m_s2: [x, y, z] in m/s^2 expected, got {gravity!r}')
-        if v['sim_load_case'] not in _SIM_CASES:
-            raise ValueError(f'sim_load_case: one of {_SIM_CASES} expected, got {v["sim_load_case"]!r}')
-        for name, low, high in (('rate_hz', 500.0, 50000.0), ('telemetry_rate_hz', 1.0, 1000.0),
-                                ('spindle_frequency_hz', 1.0, 1000.0), ('sim_real_time_factor', 0.0, 1e6)):
-            if not low <= v[name] <= high:
-                raise ValueError(f'{name}: value in [{low}, {high}] expected, got {v[name]!r}')
         cores = sorted(os.sched_getaffinity(0))
         if v['live.cpu'] != -1 and v['live.cpu'] not in cores:
             raise ValueError(f'live.cpu: -1 (automatic) or one of this machine\'s cores {cores} expected, '
                              f'got {v["live.cpu"]!r}')
-        for name, low, high in (('live.priority', 0, 99), ('live.spin_fraction', 0.0, 0.8), ('live.stall_periods', 2, 10000),
-                                ('live.start_timeout_s', 1.0, 600.0), ('live.wake_latency_us', -1, 100000)):
-            if not low <= v[name] <= high:
-                raise ValueError(f'{name}: value in [{low}, {high}] expected, got {v[name]!r}')
         if v['live.sim_plant'] != 'nominal':
             names = [variant.name for variant in plant_variants()]
             if v['live.sim_plant'] not in names:
@@ -213,29 +233,16 @@ class AvcSettings:
 
 
 def load_settings(path, overrides=None):
-    """Settings from a ROS params file (``avc: ros__parameters:``), then ``overrides`` (dotted names)."""
+    """Settings from a ROS params file (the ``/**/avc`` section, any namespace), then ``overrides`` (dotted names)."""
     with open(path) as stream:
         document = yaml.safe_load(stream) or {}
     try:
-        params = document['avc']['ros__parameters']
-    except (KeyError, TypeError):
-        raise ValueError(f'{path}: expected a ROS params file with avc: ros__parameters:') from None
-    flat = {}
-
-    def flatten(prefix, node):
-        for key, value in node.items():
-            name = f'{prefix}.{key}' if prefix else key
-            if isinstance(value, dict):
-                flatten(name, value)
-            else:
-                flat[name] = value
-
-    flatten('', params)
-    flat.update(overrides or {})
-    try:
+        flat = params_file_section(document, 'avc', str(path))
+        flat.update(overrides or {})
         return AvcSettings.from_flat(flat)
     except ValueError as error:
-        raise ValueError(f'{path}: {error}') from None
+        message = str(error)
+        raise ValueError(message if message.startswith(str(path)) else f'{path}: {message}') from None
 
 
 def build_plant(settings, structure=None):

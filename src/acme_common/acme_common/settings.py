@@ -58,10 +58,11 @@ class Bounds:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             raise ValueError(f'{name}: expected a finite number within {self.text(index)}, got {value!r}')
         # Relative slack of a few ulps: a value written as the bound in decimal must pass (as in rclpy).
+        source = f' ({self.source})' if self.source else ''
         if low is not None and value < low and not math.isclose(value, low, rel_tol=1e-9):
-            raise ValueError(f'{name}: expected >= {low:g} ({self.source}), got {value!r}')
+            raise ValueError(f'{name}: expected >= {low:g}{source}, got {value!r}')
         if high is not None and value > high and not math.isclose(value, high, rel_tol=1e-9):
-            raise ValueError(f'{name}: expected <= {high:g} ({self.source}), got {value!r}')
+            raise ValueError(f'{name}: expected <= {high:g}{source}, got {value!r}')
 
     def text(self, index=None) -> str:
         """The bounds in words, e.g. ``565.77..1500 (thesis 3.3)``; per element for per-element bounds."""

@@ -9,10 +9,11 @@ import yaml
 
 import acme_kinematics as ak
 from acme_common.config_files import find_config
+from acme_common.settings import Bounds, ParameterSpec, params_file_section
 
 from .model import Mount
 
-__all__ = ['DescriptionSettings', 'load_kinematic_model', 'load_description_settings']
+__all__ = ['DescriptionSettings', 'parameter_specs', 'load_kinematic_model', 'load_description_settings']
 
 
 def _triple(value, name):
@@ -48,12 +49,18 @@ class DescriptionSettings:
             raise ValueError(f'{where}: {error}') from None
 
 
-def _node_section(path, node):
-    document = yaml.safe_load(path.read_text()) or {}
-    for key, section in document.items():
-        if key.split('/')[-1] == node:
-            return (section or {}).get('ros__parameters', {}) or {}
-    raise ValueError(f'{path}: no section for the {node!r} node')
+def parameter_specs():
+    """The state publisher's parameters (all read at start-up: read-only), defaults from :class:`DescriptionSettings`."""
+    defaults = DescriptionSettings()
+    start = ' Read at start-up: read-only.'
+    return [ParameterSpec('mount_xyz_m', list(defaults.mount.xyz), "Position of ACME's base {0} in acme_mount, "
+                          "the frame bolted to the cobot's flange (tool0), m." + start, read_only=True),
+            ParameterSpec('mount_rpy_rad', list(defaults.mount.rpy), "Orientation (roll, pitch, yaw) of ACME's base "
+                          '{0} in acme_mount, rad.' + start, read_only=True),
+            ParameterSpec('frame_prefix', defaults.frame_prefix, "Prepended to every frame, e.g. 'acme2_' for a "
+                          'second ACME in one TF tree.' + start, read_only=True),
+            ParameterSpec('publish_rate_hz', defaults.publish_rate_hz, '/tf rate, Hz; 0: one /tf message per '
+                          'joint_states message.' + start, Bounds(0.0, 1000.0), read_only=True)]
 
 
 def load_kinematic_model(path=None):
@@ -74,4 +81,5 @@ def load_description_settings(path=None):
         path = path or find_config('description.yaml')
     except FileNotFoundError:
         return DescriptionSettings()
-    return DescriptionSettings.from_mapping(_node_section(path, 'state_publisher'), str(path))
+    section = params_file_section(yaml.safe_load(path.read_text()) or {}, 'state_publisher', str(path))
+    return DescriptionSettings.from_mapping(section, str(path))

@@ -10,8 +10,8 @@ on PyPI; on a ROS install it works as well: give it ``acme-description``'s outpu
   ``acme_tilt_a_link -> acme_tcp`` (the kinematic model's tool transform);
 - publishes the URDF on ``robot_description`` (std_msgs/String, latched), as robot_state_publisher does.
 
-Parameters (``config/description.yaml``): ``mount_xyz_m``, ``mount_rpy_rad``, ``frame_prefix``,
-``publish_rate_hz`` (0: one /tf message per joint state). The chain follows ``config/kinematics.yaml``,
+Parameters (``config/description.yaml``, read at start-up: read-only descriptors): ``mount_xyz_m``,
+``mount_rpy_rad``, ``frame_prefix``, ``publish_rate_hz`` (0: one /tf message per joint state). The chain follows ``config/kinematics.yaml``,
 its ``kinematic_model`` overridden by the parameter of that name (acme-cell's ``--kinematic-model``).
 
 exit status: 0 stopped, 2 a refused parameter.
@@ -30,8 +30,9 @@ from tf2_msgs.msg import TFMessage
 import acme_kinematics as ak
 from acme_common.conversions import quaternion_from_matrix
 from acme_common.graph import run_node
+from acme_common.parameters import declare
 
-from .config import DescriptionSettings, load_kinematic_model
+from .config import DescriptionSettings, load_kinematic_model, parameter_specs
 from .model import (BASE_LINK, LINK_NAMES, MOUNT_LINK, TCP_LINK, URDF_JOINT_NAMES, chain_joints, joint_transform,
                     matrix_from_xyz_rpy, robot_description)
 
@@ -58,17 +59,11 @@ class StatePublisher(Node):
 
     def __init__(self, **kwargs):
         super().__init__('state_publisher', **kwargs)
-        defaults = DescriptionSettings()
-        values = {
-            'mount_xyz_m': self.declare_parameter('mount_xyz_m', list(defaults.mount.xyz)).value,
-            'mount_rpy_rad': self.declare_parameter('mount_rpy_rad', list(defaults.mount.rpy)).value,
-            'frame_prefix': self.declare_parameter('frame_prefix', defaults.frame_prefix).value,
-            'publish_rate_hz': self.declare_parameter('publish_rate_hz', defaults.publish_rate_hz).value,
-        }
-        settings = DescriptionSettings.from_mapping(values, 'state_publisher parameters')
         geometry, limits = load_kinematic_model()
         # The graph's one switch (kinematics.yaml's /** section, or -p kinematic_model:=...).
-        geometry = replace(geometry, model=self.declare_parameter(ak.MODEL_PARAMETER, geometry.model).value)
+        values = declare(self, parameter_specs() + [replace(ak.MODEL_SPEC, default=geometry.model, read_only=True)])
+        geometry = replace(geometry, model=values.pop(ak.MODEL_PARAMETER))
+        settings = DescriptionSettings.from_mapping(values, 'state_publisher parameters')
         prefix = settings.frame_prefix
         self._joints = chain_joints(geometry, limits)
         self._frames = [(prefix + j.parent, prefix + j.child) for j in self._joints]

@@ -4,26 +4,52 @@
 (``<namespace>/hmi``) and a web server; open the printed URL in a browser (the Pi's kiosk
 browser, a tablet, a PC). Bound to localhost unless ``--host`` says otherwise; on any other
 address the panel requires an access token (``--token``, ``$ACME_HMI_TOKEN``, or a random one
-printed in the URL). Settings: config/hmi.yaml.
+printed in the URL). Settings: config/hmi.yaml (shown as read-only parameters of the node, all
+but the engineer PIN).
 """
 import ipaddress
 import os
 import secrets
 import socket
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from acme_common.cli import exits_quietly_on_closed_pipe
+from acme_common.settings import Bounds, ParameterSpec
 
 __all__ = ['main', 'load_panel_settings', 'HMI_EXIT_CODES']
 
 EXIT_OK, EXIT_INPUT, EXIT_PORT = 0, 2, 3
 HMI_EXIT_CODES = {EXIT_OK: 'stopped by Ctrl-C or SIGTERM', EXIT_INPUT: 'bad arguments or settings (named)',
                   EXIT_PORT: 'the address or port could not be opened'}
-_DEFAULTS = {'host': '127.0.0.1', 'port': 8080, 'programs_dir': 'samples', 'upload_dir': 'runs/uploads',
-             'upload_max_bytes': 1 << 20, 'report_dir': 'runs', 'command_log': 'runs/hmi-commands.jsonl',
-             'engineer_pin': '2468', 'push_rate_hz': 15.0, 'stale_after_s': 1.0, 'jog_deadman_s': 0.5,
-             'jog_speed_scale': 0.25}
+_START = ' Read at start-up: read-only.'
+#: The panel's settings (config/hmi.yaml's ``hmi:`` section): shown as read-only parameters of its
+#: node, all but ``engineer_pin``, which the graph must not read.
+PANEL_SETTINGS = (
+    ParameterSpec('host', '127.0.0.1', 'Address the panel listens on (0.0.0.0: the cell network, with an access '
+                  'token).' + _START, read_only=True),
+    ParameterSpec('port', 8080, 'TCP port of the panel (0: any free port).' + _START, Bounds(0, 65535), read_only=True),
+    ParameterSpec('programs_dir', 'samples', 'Drilling programs the Job screen lists (*.txt, *.csv).' + _START,
+                  read_only=True),
+    ParameterSpec('upload_dir', 'runs/uploads', 'Where uploads are stored (sanitised names, text only).' + _START,
+                  read_only=True),
+    ParameterSpec('upload_max_bytes', 1 << 20, 'Largest upload, bytes.' + _START, Bounds(1, 1 << 30), read_only=True),
+    ParameterSpec('report_dir', 'runs', 'Run reports the History screen lists.' + _START, read_only=True),
+    ParameterSpec('command_log', 'runs/hmi-commands.jsonl', 'Every command with who and when.' + _START,
+                  read_only=True),
+    ParameterSpec('engineer_pin', '2468', 'PIN of jog and job settings (or $ACME_HMI_ENGINEER_PIN).', read_only=True),
+    ParameterSpec('push_rate_hz', 15.0, 'Machine state pushed to each page, Hz.' + _START, Bounds(0.1, 100.0),
+                  read_only=True),
+    ParameterSpec('stale_after_s', 1.0, 'A topic silent this long shows stale, s.' + _START, Bounds(0.05, 10.0),
+                  read_only=True),
+    ParameterSpec('jog_deadman_s', 0.5, 'A held jog key unheard of this long stops the axis, s.' + _START,
+                  Bounds(0.05, 1.0, 'a released jog key stops the axis within 1 s, as a silent drill requester'),
+                  read_only=True),
+    ParameterSpec('jog_speed_scale', 0.25, "Default jog speed, fraction of each axis' maximum." + _START,
+                  Bounds(0.01, 1.0, 'at most the maximum speed the bridge enforces'), read_only=True),
+)
+_DEFAULTS = {spec.name: spec.default for spec in PANEL_SETTINGS}
 
 
 def load_panel_settings(path=None):
@@ -44,11 +70,11 @@ def load_panel_settings(path=None):
             values[key] = type(_DEFAULTS[key])(value)
         except (TypeError, ValueError):
             raise ValueError(f'{path}: hmi.{key}: expected {type(_DEFAULTS[key]).__name__}, got {value!r}') from None
-    for key in ('push_rate_hz', 'stale_after_s', 'jog_deadman_s', 'upload_max_bytes'):
-        if not values[key] > 0:
-            raise ValueError(f'{path}: hmi.{key}: expected > 0, got {values[key]}')
-    if not 0 < values['jog_speed_scale'] <= 1:
-        raise ValueError(f'{path}: hmi.jog_speed_scale: expected (0, 1], got {values["jog_speed_scale"]}')
+    for spec in PANEL_SETTINGS:
+        try:
+            spec.check(values[spec.name])
+        except ValueError as error:
+            raise ValueError(f'{path}: hmi.{error}') from None
     return values
 
 
@@ -102,6 +128,7 @@ def _serve(args, settings, listener, host, port, token, pin):
     import uvicorn
     from rclpy.signals import SignalHandlerOptions
 
+    from acme_common.parameters import declare
     from acme_sequencer.drill_cli import _settings
     from acme_sequencer.validation import MachineLimits
 
@@ -116,6 +143,9 @@ def _serve(args, settings, listener, host, port, token, pin):
     limits = MachineLimits.from_config()
     rclpy.init(args=None, signal_handler_options=SignalHandlerOptions.NO)
     link = GraphLink(args.namespace, limits.joints, report_dir, settings['stale_after_s'])
+    shown_settings = {**settings, 'host': host, 'port': port}
+    declare(link.node, [replace(spec, default=shown_settings[spec.name]) for spec in PANEL_SETTINGS
+                        if spec.name != 'engineer_pin'])
     try:
         config = PanelConfig(settings['push_rate_hz'], settings['jog_deadman_s'], token, settings['jog_speed_scale'])
         app = create_app(link, ControlDesk(pin), CommandLog(settings['command_log']), programs, _settings(None),

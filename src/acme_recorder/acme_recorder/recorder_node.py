@@ -24,6 +24,9 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
 
+from acme_common.parameters import declare
+from acme_common.settings import Bounds, ParameterSpec
+
 from .bag import BagWriter, qos_profile_dict
 
 __all__ = ['Recorder', 'RECORDED_TOPICS', 'message_class', 'JOURNAL_TOPIC', 'journal_records']
@@ -58,18 +61,31 @@ def message_class(type_name):
     return getattr(module, name)
 
 
+_START = ' Read at start-up: read-only.'
+#: The recorder's parameters (all read at start-up).
+PARAMETERS = (
+    ParameterSpec('output_dir', 'runs/recordings', 'Directory the recordings are written to.' + _START, read_only=True),
+    ParameterSpec('per_job', True, 'One recording per drilling job (else one for the whole run).' + _START,
+                  read_only=True),
+    ParameterSpec('journal_dir', '', "The sequencer's hole journals ('' = $ACME_JOURNAL_DIR, else "
+                  '~/.local/state/acme/journal).' + _START, read_only=True),
+    ParameterSpec('close_delay_s', 1.0, 'A job recording closes this long after the job ends, s.' + _START,
+                  Bounds(0.0, 60.0), read_only=True),
+    ParameterSpec('bag_name', '', "Name of the recording with per_job false ('' = the start time)." + _START, read_only=True),
+)
+
+
 class Recorder(Node):
     """Raw subscriptions to :data:`RECORDED_TOPICS`, written to :class:`BagWriter` directories."""
 
     def __init__(self, **kwargs):
         super().__init__('recorder', **kwargs)
-        self.output_dir = Path(self.declare_parameter('output_dir', 'runs/recordings').value).expanduser()
-        self.per_job = bool(self.declare_parameter('per_job', True).value)
-        self.journal_dir = Path(self.declare_parameter('journal_dir', '').value or _default_journal_dir()).expanduser()
-        self.close_delay_s = float(self.declare_parameter('close_delay_s', 1.0).value)
-        self.bag_name = str(self.declare_parameter('bag_name', '').value)
-        if not self.close_delay_s >= 0.0:
-            raise ValueError(f'close_delay_s >= 0 expected, got {self.close_delay_s}')
+        values = declare(self, PARAMETERS)
+        self.output_dir = Path(values['output_dir']).expanduser()
+        self.per_job = values['per_job']
+        self.journal_dir = Path(values['journal_dir'] or _default_journal_dir()).expanduser()
+        self.close_delay_s = values['close_delay_s']
+        self.bag_name = values['bag_name']
         self._lock = threading.RLock()
         self._bag = None
         self._job = None                 # dict(goal, job_id, journal, offset, started)
