@@ -30,7 +30,7 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     if spec.choices:
         d.additional_constraints = f'one of {", ".join(map(str, spec.choices))}'
     if bounds is not None:
-        d.additional_constraints = f'hard bounds {bounds.text()}'
+        d.additional_constraints = f'hard bounds {bounds.text()}'   # choices and bounds exclude each other
         two_sided = bounds.low is not None and bounds.high is not None
         if two_sided and not isinstance(bounds.low, tuple) and not isinstance(bounds.high, tuple):
             if d.type == ParameterType.PARAMETER_INTEGER:
