@@ -36,6 +36,7 @@ def test_descriptions_come_from_the_field_else_the_docstring():
     ({'force_n': float('nan')}, r'force_n: expected a finite number within 565\.77\.\.1500 \(thesis 3\.3\), got nan'),
     ({'force_n': True}, r'force_n: expected a finite number'),
     ({'speeds': (0.01, 0.07)}, r'speeds\[1\]: expected <= 0\.062 \(thesis 3\.4\), got 0\.07'),
+    ({'speeds': (0.01,)}, r'speeds: expected 2 values, got 1'),
 ])
 def test_check_bounds_names_the_field_and_the_source(values, message):
     with pytest.raises(ValueError, match=message):

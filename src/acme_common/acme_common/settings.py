@@ -50,6 +50,9 @@ class Bounds:
         if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
             self._check_one(name, value, None)
             return
+        per_element = next((b for b in (self.low, self.high) if isinstance(b, tuple)), None)
+        if per_element is not None and len(value) != len(per_element):
+            raise ValueError(f'{name}: expected {len(per_element)} values, got {len(value)}')
         for index, element in enumerate(value):
             self._check_one(f'{name}[{index}]', element, index)
 
