@@ -45,7 +45,6 @@ from .settings import PARAMETERS, AvcSettings, build_controllers, build_plant
 _GRAVITY_STEP_M_S2 = 1e-3
 
 
-
 class AvcNode(Node):
     """The damper's control loop, its engagement and its telemetry."""
 

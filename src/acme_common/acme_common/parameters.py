@@ -72,16 +72,18 @@ def declare(node, specs: Sequence[ParameterSpec], groups: Iterable[str] = ()) ->
 
 
 def on_change(node, specs: Sequence[ParameterSpec], apply: Callable[[dict], None]) -> None:
-    """Check every change against its bounds, then ``apply({name: value})``; a ValueError (or TypeError)
-    either raises refuses the whole change with its message as the reason."""
+    """Check every change of a spec's parameter against its bounds, then ``apply({name: value})``; a
+    ValueError (or TypeError) either raises refuses the whole change with its message as the reason.
+    Changes of parameters of no spec (rclpy's own ``use_sim_time``) are not the node's to judge."""
     by_name = {spec.name: spec for spec in specs}
 
     def callback(parameters) -> SetParametersResult:
-        changes = {p.name: plain(p.value) for p in parameters}
+        changes = {p.name: plain(p.value) for p in parameters if p.name in by_name}
+        if not changes:
+            return SetParametersResult(successful=True)
         try:
             for name, value in changes.items():
-                if name in by_name:
-                    by_name[name].check(value)
+                by_name[name].check(value)
             apply(changes)
         except (TypeError, ValueError) as error:
             return SetParametersResult(successful=False, reason=str(error))
