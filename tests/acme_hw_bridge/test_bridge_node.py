@@ -517,7 +517,8 @@ def test_inject_fault_refuses_an_unknown_fault_or_target(graph):
 # ====================================================================== lifecycle
 def test_a_failed_configure_recovers_once_a_parameter_is_set_while_unconfigured():
     # The serial backend with no devices at its ports: configure fails, the parameters stay settable.
-    g = Graph({'backend': 'serial', 'serial.open_timeout_s': 0.5}, activate=False)
+    g = Graph({'backend': 'serial', 'serial.open_timeout_s': 0.5, 'serial.dynamixel.port': '/nonexistent/u2d2',
+               'serial.io_board.port': '/nonexistent/io_board'}, activate=False)
     try:
         assert g.bridge.trigger_configure() == TransitionCallbackReturn.FAILURE
         assert g.bridge.backend is None
