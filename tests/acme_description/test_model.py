@@ -8,8 +8,7 @@ import pytest
 import yourdfpy
 
 import acme_kinematics as ak
-from acme_avc.structure.bodies import place_bodies
-from acme_avc.structure.params import StructureParams
+from acme_description.bodies import RigidBodies, place_bodies
 from acme_description import (LINK_NAMES, URDF_JOINT_NAMES, Mount, axis_coordinates, matrix_from_xyz_rpy,
                               matrix_to_xyz_rpy, motor_coordinates, robot_description)
 from acme_description.config import DescriptionSettings, load_description_settings
@@ -87,7 +86,7 @@ def test_joints_limits_and_types(urdf):
 def test_masses_and_inertias_are_table_4_2_at_any_pose(urdf):
     q = _random_q(1, spread=0.0)[0]
     urdf.update_cfg(dict(zip(URDF_JOINT_NAMES, axis_coordinates(q))))
-    placed = place_bodies(q, StructureParams())
+    placed = place_bodies(q, RigidBodies())
     links = {link.name: link for link in urdf.robot.links}
     for link, body in zip(LINK_NAMES[1:], ('frame', 'y_carriage', 'x_carriage', 'b_rotation', 'a_rotation')):
         T = urdf.get_transform(link, 'acme_base') @ links[link].inertial.origin

@@ -221,7 +221,7 @@ def damper_gravity_m_s2(q, gravity_base_m_s2=(0.0, 0.0, -STANDARD_GRAVITY_M_S2))
     ``acme_tilt_b``) on a horizontal panel gives 1.70 m/s^2; tilt A (theta5) alone leaves the axis
     horizontal and adds nothing.
     """
-    from .structure.bodies import link_frames
+    from acme_description.bodies import link_frames
 
     axis = -link_frames(q)[4, :3, 1]
     return float(np.dot(axis, np.asarray(gravity_base_m_s2, dtype=float)))

@@ -23,8 +23,8 @@ import scipy.signal
 import control
 
 import acme_kinematics as ak
+from acme_description.bodies import as_joint_vector, link_frames, place_bodies
 
-from .bodies import as_joint_vector, link_frames, place_bodies
 from .params import StructureParams
 
 __all__ = ['StructuralModel', 'DOF_NAMES', 'OUTPUT_NAMES', 'INPUT_NAMES', 'AXES']

@@ -17,8 +17,8 @@ import math
 import numpy as np
 
 import acme_kinematics as ak
+from acme_description.bodies import link_frames, place_bodies
 
-from .bodies import link_frames, place_bodies
 from .params import BODY_NAMES, StructureParams
 
 __all__ = ['JointEfforts', 'LimitCheck', 'inverse_dynamics', 'minimum_jerk', 'XY_FORCE_LIMIT_N',

@@ -12,50 +12,16 @@ Geometry the thesis does not print, and what this model assumes instead:
   corners; the cups sit under them.
 - The cups' plane (the panel surface) is at z = -0.05775 m in {0}: where the nose is at full Z
   stroke (d1 = 0, Eq. 4.13), so the nose touches the panel at the end of the stroke.
-- Table 4-2's centres of mass and principal axes are read in the link frames of the modified DH
-  chain (frame in {1}, Y carriage in {2}, X carriage in {3}); the two tilt bodies' CAD axes are
-  taken as those of {3} turned by their tilts (x along the tool axis, towards the panel), which puts
-  the drill's centre of mass 0.2445 m above the nose and its smallest inertia about the tool axis.
+- Table 4-2's bodies and their axes: ``acme_description.bodies`` (the robot description reads them too).
 """
 from dataclasses import dataclass, fields, replace
 import math
 
 import numpy as np
 
+from acme_description.bodies import BODY_NAMES, BodyParams, RigidBodies
+
 __all__ = ['BodyParams', 'StructureParams', 'BODY_NAMES', 'DEFAULT_CUP_POSITIONS_XY_M']
-
-#: Table 4-2 bodies, from the base outwards.
-BODY_NAMES = ('frame', 'y_carriage', 'x_carriage', 'b_rotation', 'a_rotation')
-
-
-@dataclass(frozen=True)
-class BodyParams:
-    """One rigid body of Table 4-2.
-
-    Attributes
-    ----------
-    mass_kg : float
-    com_m : tuple of 3 float
-        Centre of mass in the body's own frame (see the module docstring), m.
-    principal_inertia_kg_m2 : tuple of 3 float
-        Principal moments of inertia about the centre of mass, along the body frame's axes, kg m^2.
-    """
-
-    mass_kg: float
-    com_m: tuple
-    principal_inertia_kg_m2: tuple
-
-    def __post_init__(self):
-        if not (math.isfinite(self.mass_kg) and self.mass_kg > 0.0):
-            raise ValueError(f'mass_kg > 0 expected, got {self.mass_kg}')
-        for name in ('com_m', 'principal_inertia_kg_m2'):
-            value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (3,) or not np.all(np.isfinite(value)):
-                raise ValueError(f'{name}: 3 finite numbers expected, got {getattr(self, name)!r}')
-            object.__setattr__(self, name, tuple(float(v) for v in value))
-        inertia = self.principal_inertia_kg_m2
-        if min(inertia) <= 0.0:
-            raise ValueError(f'principal_inertia_kg_m2 > 0 expected, got {inertia}')
 
 
 #: Suction cups in {0}, m: the frame's CoM (0.2947, 0.2882) +- (0.271, 0.249) (module docstring).
@@ -63,19 +29,15 @@ DEFAULT_CUP_POSITIONS_XY_M = ((0.0237, 0.0392), (0.5657, 0.0392), (0.5657, 0.537
 
 
 @dataclass(frozen=True)
-class StructureParams:
+class StructureParams(RigidBodies):
     """Everything the lumped structural model is built from (SI units; Table 4-3 for the joints).
 
     Stiffness and damping of the suction cups are per cup; the carriage joints' values are the
     clamped X and Y axes of Table 4-3. The thesis gives every damping coefficient as 15 (an
-    engineering guess, 4.4.1); the cups' torsional damping is in N m s/rad.
+    engineering guess, 4.4.1); the cups' torsional damping is in N m s/rad. The five bodies are the
+    fields of :class:`acme_description.bodies.RigidBodies` (Table 4-2).
     """
 
-    frame: BodyParams = BodyParams(10.398, (0.2947, 0.2882, 0.0856), (0.7296, 0.8512, 1.4088))
-    y_carriage: BodyParams = BodyParams(2.154, (0.0008, 0.2574, 0.0), (0.0829, 0.0077, 0.0756))
-    x_carriage: BodyParams = BodyParams(1.432, (-0.0418, -0.0077, -0.0032), (0.0122, 0.0044, 0.0130))
-    b_rotation: BodyParams = BodyParams(1.046, (-0.1455, 0.0, 0.0), (0.0062, 0.0036, 0.0037))
-    a_rotation: BodyParams = BodyParams(4.196, (-0.2445, -0.0039, 0.0), (0.0032, 0.0511, 0.0513))
     cup_planar_stiffness_n_m: float = 2.25e5
     cup_planar_damping_n_s_m: float = 15.0
     cup_torsion_stiffness_n_m_rad: float = 2.5e6
@@ -104,12 +66,6 @@ class StructureParams:
         object.__setattr__(self, 'cup_positions_xy_m', tuple(tuple(float(v) for v in c) for c in cups))
         if not math.isfinite(self.cup_plane_z_m):
             raise ValueError(f'cup_plane_z_m finite expected, got {self.cup_plane_z_m}')
-
-    def body(self, name):
-        """The :class:`BodyParams` called ``name`` (one of :data:`BODY_NAMES`)."""
-        if name not in BODY_NAMES:
-            raise ValueError(f'body name in {BODY_NAMES} expected, got {name!r}')
-        return getattr(self, name)
 
     def scaled(self, stiffness_scale=1.0, damping_scale=1.0):
         """A copy with every stiffness multiplied by ``stiffness_scale`` and every damping by ``damping_scale``."""

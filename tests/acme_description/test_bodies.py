@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 import acme_kinematics as ak
-from acme_avc.structure import StructureParams
-from acme_avc.structure.bodies import link_frames, place_bodies
+from acme_description.bodies import RigidBodies, link_frames, place_bodies
 
 
 GIMBAL = ak.Geometry(model='gimbal')
@@ -23,7 +22,7 @@ def test_last_link_frame_is_the_tcp_pose(seed, geometry):
 
 
 def test_gimbal_tilt_a_swings_the_drill_off_the_x_z_plane_and_the_table_only_spins_it():
-    params, theta = StructureParams(), math.radians(10.0)
+    params, theta = RigidBodies(), math.radians(10.0)
     q = np.array([*ak.HOME_Q[:3], 0.0, theta])
     np.testing.assert_allclose(place_bodies(None, params, GIMBAL)['a_rotation'].com_m,
                                place_bodies(None, params)['a_rotation'].com_m, atol=1e-12)  # same at zero tilt
@@ -35,7 +34,7 @@ def test_gimbal_tilt_a_swings_the_drill_off_the_x_z_plane_and_the_table_only_spi
 
 
 def test_drill_centre_of_mass_is_up_the_tool_axis_and_follows_the_tilt():
-    params = StructureParams()
+    params = RigidBodies()
     home = place_bodies(None, params)
     nose = ak.fpk(ak.HOME_Q)[:3, 3]
     offset = home['a_rotation'].com_m - nose
@@ -50,7 +49,7 @@ def test_drill_centre_of_mass_is_up_the_tool_axis_and_follows_the_tilt():
 
 
 def test_placed_inertias_are_rotations_of_the_principal_ones():
-    params = StructureParams()
+    params = RigidBodies()
     q = np.array([0.03, *ak.xy_to_motors(0.1, 0.05), 0.1, -0.15])
     for name, body in place_bodies(q, params).items():
         np.testing.assert_allclose(np.linalg.eigvalsh(body.inertia_kg_m2),
@@ -59,7 +58,7 @@ def test_placed_inertias_are_rotations_of_the_principal_ones():
 
 
 def test_carriages_move_with_the_joints():
-    params = StructureParams()
+    params = RigidBodies()
     q0 = np.array([0.076, *ak.xy_to_motors(0.1, 0.1), 0.0, 0.0])
     q1 = np.array([0.076, *ak.xy_to_motors(0.15, 0.12), 0.0, 0.0])
     b0, b1 = place_bodies(q0, params), place_bodies(q1, params)
