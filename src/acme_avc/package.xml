@@ -19,7 +19,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- python-control (pip: control) has no rosdep key: install it with pip on a ROS install. -->
+  <exec_depend>acme_description</exec_depend>
+  <!-- python-control (pip: control) has no rosdep key: README.md says to pip install it. -->
 
   <test_depend>python3-pytest</test_depend>
 

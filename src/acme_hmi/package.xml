@@ -15,14 +15,15 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-starlette</exec_depend>
   <exec_depend>python3-uvicorn</exec_depend>
   <exec_depend>python3-websockets</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <!-- Starlette and anyio (pip) have no rosdep key: README.md says to pip install them. -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-selenium</test_depend>
-  <test_depend>chromium</test_depend>
-  <test_depend>chromium-driver</test_depend>
+  <test_depend>chromium-browser</test_depend>
+  <test_depend>chromedriver</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

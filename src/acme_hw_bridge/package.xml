@@ -20,10 +20,11 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
-  <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>unique_identifier_msgs</exec_depend>
+  <exec_depend>dynamixel_sdk</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -10,9 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>acme_msgs</exec_depend>
   <exec_depend>acme_common</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

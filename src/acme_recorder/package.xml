@@ -13,6 +13,11 @@
   <exec_depend>action_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
+  <!-- mcap (pip) has no rosdep key: README.md says to pip install it. -->
 
   <test_depend>python3-pytest</test_depend>
 

@@ -14,12 +14,15 @@
   <exec_depend>acme_kinematics</exec_depend>
   <exec_depend>acme_hw_bridge</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>acme_description</exec_depend>
+  <exec_depend>unique_identifier_msgs</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <!-- acme_hmi (the panel acme-cell starts on request) is not declared: it depends on this package. -->
 
   <test_depend>python3-pytest</test_depend>
 

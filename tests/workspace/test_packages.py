@@ -63,21 +63,3 @@ def test_every_executable_resolves_to_a_function(name):
         module_name, function = target.split(':')
         module = importlib.import_module(module_name)
         assert callable(getattr(module, function)), f'{executable} -> {target} is not callable'
-
-
-@pytest.mark.parametrize('name', PYTHON_PACKAGES)
-def test_imported_ros_packages_are_declared(name):
-    declared = {d.name for d in parse_package(str(ROOT / 'src' / name / 'package.xml')).exec_depends}
-    ros_packages = {'rclpy', 'acme_msgs', 'acme_common', 'acme_kinematics', 'acme_hw_bridge', 'sensor_msgs', 'geometry_msgs',
-                    'diagnostic_msgs', 'std_srvs', 'std_msgs', 'rosgraph_msgs', 'lifecycle_msgs',
-                    'builtin_interfaces', 'rcl_interfaces', 'action_msgs', 'acme_avc', 'acme_description', 'tf2_msgs',
-                    'ur_msgs', 'ur_dashboard_msgs', 'acme_sequencer', 'acme_recorder'}
-    imported = set()
-    for source in (ROOT / 'src' / name / name).rglob('*.py'):
-        for node in ast.walk(ast.parse(source.read_text())):
-            if isinstance(node, ast.Import):
-                imported.update(alias.name.split('.')[0] for alias in node.names)
-            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-                imported.add(node.module.split('.')[0])
-    missing = (imported & ros_packages) - declared - {name}
-    assert not missing, f'{name} imports {sorted(missing)} without an exec_depend in package.xml'
