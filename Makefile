@@ -1,8 +1,12 @@
 # Everything a fresh machine needs: `make demo` and `make test` create .venv, install the pinned
 # dependencies, build the ROS interfaces and run. Nothing outside the repository is touched.
+# REQUIREMENTS: what `make env` installs (every version from constraints.txt): requirements-test.txt by default,
+# requirements.txt for the programs without the test tools, requirements-bridge.txt on the bridge host (the Pi).
 SHELL := /bin/bash
 VENV := .venv
 PY := $(VENV)/bin/python
+REQUIREMENTS ?= requirements-test.txt
+REQUIREMENT_FILES := requirements-bridge.txt requirements.txt requirements-test.txt constraints.txt
 PACKAGES := acme_common acme_kinematics acme_hw_bridge acme_sequencer acme_avc acme_description acme_recorder acme_ur acme_hmi
 INTERFACE_SOURCES := $(wildcard src/acme_msgs/msg/*.msg src/acme_msgs/srv/*.srv src/acme_msgs/action/*.action) \
 	src/acme_msgs/CMakeLists.txt src/acme_msgs/package.xml
@@ -10,13 +14,13 @@ ABS_VENV = $(abspath $(VENV))
 UPSTREAM_INTERFACES := tf2_msgs ur_msgs ur_dashboard_msgs
 UPSTREAM_SOURCES := $(shell find src/upstream_interfaces -type f)
 
-.PHONY: env interfaces browser demo test bench bench-full run-benches clean
+.PHONY: env interfaces browser demo test bench bench-full run-benches constraints clean
 
 env: $(VENV)/.installed $(VENV)/.interfaces $(VENV)/.upstream_interfaces
 
-$(VENV)/.installed: requirements.txt $(wildcard $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/pyproject.toml))
+$(VENV)/.installed: $(REQUIREMENT_FILES) $(wildcard $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/pyproject.toml))
 	test -x $(PY) || python3 -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check -r $(REQUIREMENTS) -c constraints.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \
 		$(foreach p,$(PACKAGES),-e src/$(p))
 	touch $@
@@ -90,6 +94,13 @@ run-benches:
 		esac; \
 		echo "== $$script $$args"; $(PY) $$script $$args; \
 	done
+
+# constraints.txt afresh: requirements-test.txt resolved in a clean venv (newest versions; a few minutes), frozen.
+constraints:
+	rm -rf build/constraints-venv && mkdir -p build && python3 -m venv build/constraints-venv
+	build/constraints-venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-test.txt
+	build/constraints-venv/bin/python tools/freeze_constraints.py > constraints.txt
+	rm -rf build/constraints-venv
 
 clean:
 	rm -rf build $(VENV)
