@@ -1,4 +1,6 @@
 """ament_python package acme_avc: installs into lib/acme_avc for `ros2 run`, or into a venv's bin/."""
+from glob import glob
+
 from setuptools import find_packages, setup
 
 package_name = 'acme_avc'
@@ -10,6 +12,8 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
+        # Its configuration files (config/<concern>.yaml; acme_common.config_files finds them here).
+        ('share/' + package_name + '/config', sorted(glob('config/*.yaml'))),
     ],
     package_data={'acme_avc.structure': ['data/*']},
     install_requires=['setuptools'],

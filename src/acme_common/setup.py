@@ -1,6 +1,4 @@
 """ament_python package acme_common: the Python helpers every ACME node shares (no interfaces, no nodes)."""
-import glob
-
 from setuptools import find_packages, setup
 
 package_name = 'acme_common'
@@ -12,8 +10,6 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        # The repository's config/ (one YAML per concern), so installed programs find their defaults.
-        ('share/' + package_name + '/config', glob.glob('../../config/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -12,6 +12,8 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
+        # Its configuration files (config/<concern>.yaml; acme_common.config_files finds them here).
+        ('share/' + package_name + '/config', sorted(glob('config/*.yaml'))),
         # The repository's sample poses files, so that the cell demo runs from an install too.
         ('share/' + package_name + '/samples', glob('../../samples/*.*')),
         ('share/' + package_name + '/samples/bad', glob('../../samples/bad/*.*')),

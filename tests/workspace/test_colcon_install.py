@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from acme_common.config_files import CONFIG_PACKAGES
+
 ROOT = Path(__file__).resolve().parents[2]
 VENV = Path(sys.prefix)
 # Whichever test comes first waits for the session's colcon build (tests/workspace/conftest.py).
@@ -67,3 +69,13 @@ def test_every_package_has_its_executables_where_ros2_run_looks(install, package
 def test_the_interfaces_come_from_the_install(install):
     where = _in_sourced_install(install, 'python -c "import acme_msgs.msg as m; print(m.__file__)"')
     assert where.stdout.strip().startswith(str(install / 'acme_msgs')), where.stdout + where.stderr
+
+
+def test_each_config_file_is_found_in_the_share_of_its_package(install):
+    script = ('from acme_common.config_files import CONFIG_PACKAGES, find_config; '
+              'print("\\n".join(f"{name} {find_config(name)}" for name in sorted(CONFIG_PACKAGES)))')
+    run = _in_sourced_install(install, f"env -u ACME_CONFIG_DIR python -c '{script}'")
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    found = dict(line.split(' ', 1) for line in run.stdout.split('\n') if line)
+    assert found == {name: str(install / package / 'share' / package / 'config' / name)
+                     for name, package in CONFIG_PACKAGES.items()}

@@ -1,22 +1,38 @@
-"""Find the project's YAML configuration files (config/ of the repository, one file per concern).
+"""Find the project's YAML configuration files (one file per concern).
 
-acme_common installs a copy of config/ into ``share/acme_common/config`` (colcon or
-``make``), so installed programs find their defaults without a checkout. Search order:
-``$ACME_CONFIG_DIR``, ``./config`` (a checkout's root, so edits there count at once), the
-installed share directory (through the ament index on a ROS install, else this interpreter's
-prefix). Programs log the path they used.
+Each file lives in the package that reads it, ``src/<package>/config/<concern>.yaml``, and is
+installed into that package's share (``share/<package>/config``, by colcon or ``make``), so an
+installed program finds its defaults without a checkout and a release build of one package needs
+nothing outside it. A checkout's ``config/`` holds a link to each. Search order:
+``$ACME_CONFIG_DIR``, ``./config`` (a checkout's root, so edits there count at once), the owning
+package's installed share (through the ament index prefixes on a ROS install, else this
+interpreter's prefix). Programs log the path they used.
 """
 import os
 import pathlib
 import sys
 
-__all__ = ['find_config']
+__all__ = ['CONFIG_PACKAGES', 'find_config', 'installed_config_dir']
+
+#: Each configuration file and the package whose share installs it (the package that reads it).
+CONFIG_PACKAGES = {
+    'avc.yaml': 'acme_avc',
+    'structure.yaml': 'acme_avc',
+    'bridge.yaml': 'acme_hw_bridge',
+    'serial.yaml': 'acme_hw_bridge',
+    'diagnostics_analyzers.yaml': 'acme_hw_bridge',
+    'description.yaml': 'acme_description',
+    'hmi.yaml': 'acme_hmi',
+    'kinematics.yaml': 'acme_kinematics',
+    'sequencer.yaml': 'acme_sequencer',
+}
 
 
-def _installed_config_dir():
+def installed_config_dir(package):
+    """``share/<package>/config`` of the first prefix that has it (ament prefixes, then this interpreter's), or None."""
     prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p] + [sys.prefix]
     for prefix in prefixes:
-        candidate = pathlib.Path(prefix, 'share', 'acme_common', 'config')
+        candidate = pathlib.Path(prefix, 'share', package, 'config')
         if candidate.is_dir():
             return candidate
     return None
@@ -24,12 +40,14 @@ def _installed_config_dir():
 
 def find_config(name):
     """Path of config file ``name`` (e.g. ``'bridge.yaml'``); FileNotFoundError lists where it looked."""
+    package = CONFIG_PACKAGES.get(name)
     searched = []
-    for directory in (os.environ.get('ACME_CONFIG_DIR'), 'config', _installed_config_dir()):
-        if directory is None:
+    for directory in (os.environ.get('ACME_CONFIG_DIR'), 'config', package and installed_config_dir(package)):
+        if not directory:
             continue
         candidate = pathlib.Path(directory, name).resolve()
         searched.append(str(candidate))
         if candidate.is_file():
             return candidate
-    raise FileNotFoundError(f'config file {name!r} not found; looked at {searched}')
+    owner = f' (installed by {package})' if package else f' (not one of {sorted(CONFIG_PACKAGES)})'
+    raise FileNotFoundError(f'config file {name!r}{owner} not found; looked at {searched}')

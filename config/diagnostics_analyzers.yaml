@@ -1,0 +1,1 @@
+../src/acme_hw_bridge/config/diagnostics_analyzers.yaml
