@@ -98,6 +98,10 @@ class Graph:
                 self.received[topic].append((time.monotonic(), msg))
         return callback
 
+    def status(self, item):
+        """Name of the bridge's diagnostic status ``item``: in its namespace, ``<ns>/bridge: <item>``."""
+        return f'{self.bridge.get_namespace()}/bridge: {item}'
+
     @property
     def machine(self):
         """Ground truth of the simulated machine."""
@@ -259,9 +263,8 @@ def test_state_topics_are_published_at_their_rates_with_sample_stamps(graph):
     assert force.sample_rate == 80.0 and not force.stale and force.threshold == 600.0
     diag = graph.wait_for_message('/diagnostics', lambda m: len(m.status) >= 6, 'diagnostics')
     names = {s.name for s in diag.status}
-    assert {'bridge: servos', 'bridge: z_actuators', 'bridge: load_cell', 'bridge: vacuum', 'bridge: tool',
-            'bridge: node'} <= names
-    load_cell = next(s for s in diag.status if s.name == 'bridge: load_cell')
+    assert {graph.status(item) for item in ('servos', 'z_actuators', 'load_cell', 'vacuum', 'tool', 'node')} <= names
+    load_cell = next(s for s in diag.status if s.name == graph.status('load_cell'))
     values = {kv.key: kv.value for kv in load_cell.values}
     assert float(values['sample_rate_hz']) == pytest.approx(80.0, rel=0.05)
     assert values['stale'] == 'false'
@@ -423,7 +426,7 @@ def _assert_made_safe_and_latched(graph, named, since, tool_state_published=True
     diag = graph.wait_for_message(
         '/diagnostics', lambda m: any(named in kv.value for s in m.status for kv in s.values), f'diagnostic {named}',
         since=since)
-    node_status = next(s for s in diag.status if s.name == 'bridge: node')
+    node_status = next(s for s in diag.status if s.name == graph.status('node'))
     assert 'drill off' in node_status.message
     machine = graph.machine
 
@@ -452,7 +455,7 @@ def test_a_drill_left_on_by_a_silent_client_is_turned_off_after_drill_max_on_s(g
     start = time.monotonic()
     assert graph.set_bool('drill', True).success
     diag = _assert_made_safe_and_latched(graph, 'drill_timeout', start)
-    tool_status = next(s for s in diag.status if s.name == 'bridge: tool')
+    tool_status = next(s for s in diag.status if s.name == graph.status('tool'))
     # The bridge's dead-man or the board's own on-time bound, the same limit: whichever sees it first.
     assert f'> drill_max_on_s {DRILL_MAX_ON_S:g} s' in tool_status.message or \
         'I/O board: drill on-time limit reached' in tool_status.message

@@ -64,14 +64,15 @@ def test_a_safety_input_stops_drill_and_z_and_latches_until_released_and_homed(s
 
 def test_each_device_has_its_own_diagnostic_in_error_while_disconnected(serial_graph):
     graph, devices = serial_graph
-    ok = graph.wait_for_message('/diagnostics', lambda m: any(s.name == 'bridge: backend dynamixel' and s.level == DiagnosticStatus.OK
+    servo_bus = graph.status('backend dynamixel')
+    ok = graph.wait_for_message('/diagnostics', lambda m: any(s.name == servo_bus and s.level == DiagnosticStatus.OK
                                                               for s in m.status), 'the servo bus diagnosed OK')
     hardware_ids = {s.name: s.hardware_id for s in ok.status}
-    assert hardware_ids['bridge: backend dynamixel'].startswith('acme/dynamixel ')
-    assert hardware_ids['bridge: backend io_board'].startswith('acme/io_board ')
+    assert hardware_ids[servo_bus].startswith('acme/dynamixel ')
+    assert hardware_ids[graph.status('backend io_board')].startswith('acme/io_board ')
     devices.dynamixel.disconnect()
     since = time.monotonic()
-    graph.wait_for_message('/diagnostics', lambda m: any(s.name == 'bridge: backend dynamixel' and s.level == DiagnosticStatus.ERROR
+    graph.wait_for_message('/diagnostics', lambda m: any(s.name == servo_bus and s.level == DiagnosticStatus.ERROR
                                                          and 'disconnected' in s.message for s in m.status),
                            'the servo bus diagnosed ERROR', since=since)
 
@@ -93,6 +94,6 @@ def test_a_servo_reboot_unreferences_the_axes_until_home_references_them_again(s
     seen = [mode for i, mode in enumerate(modes) if i == 0 or modes[i - 1] != mode]
     expected = iter(seen)     # in this order, others (e.g. a moment ready between referencing and moving) between
     assert all(mode in expected for mode in ('fault', 'unreferenced', 'referencing', 'moving', 'ready')), seen
-    servos = [s for m in graph.messages('/diagnostics', since) for s in m.status if s.name == 'bridge: servos']
+    servos = [s for m in graph.messages('/diagnostics', since) for s in m.status if s.name == graph.status('servos')]
     assert any(s.level == DiagnosticStatus.WARN and 'referencing against the hard stops' in s.message
                for s in servos)

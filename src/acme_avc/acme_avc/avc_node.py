@@ -30,6 +30,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
+from acme_common.diagnostics import status_name
 from acme_common.graph import run_node
 from acme_common.joints import JOINT_NAMES, TILT_A, TILT_B
 from acme_msgs.msg import AvcTelemetry, ToolState
@@ -199,7 +200,7 @@ class AvcNode(Node):
 
     def _publish_diagnostics(self, snap, stamp):
         status = DiagnosticStatus()
-        status.name = f'{self.get_namespace().rstrip("/")}/avc: vibration control'
+        status.name = status_name(self.get_namespace(), 'avc', 'vibration control')
         status.hardware_id = 'H2W NCM01-19-050-2I'
         if self._live and self._loop.fault:
             status.level, status.message = DiagnosticStatus.ERROR, (

@@ -22,9 +22,9 @@ Topics published (relative names, so they land in the graph's namespace), from *
   ``status_rate_hz`` (default 20 Hz); ``tool_state.fault`` lists the latched faults (``'; '``-separated,
   e.g. ``vacuum_lost: cup_2``), empty when healthy.
 - ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) every ``diagnostics_period_s``: one status per
-  subsystem (``bridge: servos``, ``z_actuators``, ``load_cell``, ``vacuum``, ``tool``) with age,
-  sample rate, staleness and latched faults, ``bridge: node`` (lifecycle state, publish rates and
-  jitter, latched faults, last fault reaction) and ``bridge: backend <device>`` (the backend's own
+  subsystem (``<ns>/bridge: servos``, ``z_actuators``, ``load_cell``, ``vacuum``, ``tool``) with age,
+  sample rate, staleness and latched faults, ``<ns>/bridge: node`` (lifecycle state, publish rates and
+  jitter, latched faults, last fault reaction) and ``<ns>/bridge: backend <device>`` (the backend's own
   details, ``Backend.diagnostics()``). Levels: ERROR with a fault, STALE when stale, else OK.
 - ``machine_state`` (acme_msgs/MachineState, latched: transient_local, depth 1) on every change and
   every ``machine_state_period_s``: the mode (``machine_state.MachineMode``: e-stop, fault, referencing,

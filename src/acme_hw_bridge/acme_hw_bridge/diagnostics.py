@@ -1,4 +1,4 @@
-"""The bridge's ``/diagnostics``: one status per subsystem, per backend device and for the node."""
+"""The bridge's ``/diagnostics``: one status per subsystem, per backend device and for the node, in its namespace."""
 from __future__ import annotations
 
 from collections.abc import Mapping
@@ -6,6 +6,7 @@ from collections.abc import Mapping
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
+from acme_common.diagnostics import status_name
 from acme_common.joints import JOINT_NAMES
 
 from .backend import MachineState, Subsystem
@@ -24,8 +25,8 @@ def rate_and_jitter(stamps) -> tuple[float, float]:
 
 
 def diagnostic_array(control: ControlLoop, backend_name: str, state: MachineState, now: float,
-                     publish_stamps: Mapping[str, object]) -> DiagnosticArray:
-    """Statuses ``bridge: <subsystem>``, ``bridge: backend <device>`` and ``bridge: node`` (lock held).
+                     publish_stamps: Mapping[str, object], namespace: str) -> DiagnosticArray:
+    """Statuses ``<ns>/bridge: <subsystem>``, ``<ns>/bridge: backend <device>``, ``<ns>/bridge: node`` (lock held).
 
     Levels: ERROR with a fault, STALE when stale, else OK.
     """
@@ -51,8 +52,8 @@ def diagnostic_array(control: ControlLoop, backend_name: str, state: MachineStat
                 level = DiagnosticStatus.WARN
                 message = (f'referencing against the hard stops: {", ".join(lost)}' if referencing
                            else f'not referenced (home them): {", ".join(lost)}')
-        statuses.append(DiagnosticStatus(level=level, name=f'bridge: {subsystem.value}', message=message,
-                                         hardware_id='acme', values=values))
+        statuses.append(DiagnosticStatus(level=level, name=status_name(namespace, 'bridge', subsystem.value),
+                                         message=message, hardware_id='acme', values=values))
     faults = interlocks.active_faults
     values = [KeyValue(key='lifecycle', value='active' if control.active else 'inactive'),
               KeyValue(key='backend', value=backend_name),
@@ -71,11 +72,11 @@ def diagnostic_array(control: ControlLoop, backend_name: str, state: MachineStat
         else:
             level, message = DiagnosticStatus.OK, backend_name
         statuses.append(DiagnosticStatus(
-            level=level, name=f'bridge: backend {device}', message=message,
+            level=level, name=status_name(namespace, 'bridge', f'backend {device}'), message=message,
             hardware_id=f'acme/{device}' + (f' {details["port"]}' if 'port' in details else ''),
             values=[KeyValue(key=k, value=str(v)) for k, v in details.items()]))
     statuses.append(DiagnosticStatus(
-        level=DiagnosticStatus.ERROR if faults else DiagnosticStatus.OK, name='bridge: node',
+        level=DiagnosticStatus.ERROR if faults else DiagnosticStatus.OK, name=status_name(namespace, 'bridge', 'node'),
         message=('faults: ' + ', '.join(str(f) for f in faults) + f' ({control.last_reaction})')
         if faults else 'ok', hardware_id='acme', values=values))
     return DiagnosticArray(header=to_header(now), status=statuses)

@@ -119,7 +119,8 @@ class StatePublishers:
             self._publish_status(state, now)
         if now >= self._next_diag_s:
             self._next_diag_s = max(self._next_diag_s + s.diagnostics_period_s, now)
-            self._diag_pub.publish(diagnostic_array(self._control, s.backend, state, now, self.publish_stamps))
+            self._diag_pub.publish(diagnostic_array(self._control, s.backend, state, now, self.publish_stamps,
+                                                      self._node.get_namespace()))
         summary = machine_summary(self._control, state)
         if summary != self._machine_summary or now >= self._next_machine_s:
             self._machine_summary = summary
