@@ -70,8 +70,9 @@ def _declared(name):
     package = _manifest(name)
     run = {d.name for d in package.exec_depends}
     test = {d.name for d in package.test_depends}
-    every = {d.name for kind in ('build_depends', 'buildtool_depends', 'build_export_depends', 'buildtool_export_depends',
-                                 'exec_depends', 'test_depends', 'doc_depends') for d in getattr(package, kind)}
+    kinds = ('build_depends', 'buildtool_depends', 'build_export_depends', 'buildtool_export_depends', 'exec_depends',
+             'test_depends', 'doc_depends')
+    every = {d.name for kind in kinds for d in getattr(package, kind)}
     return run, test, every
 
 
@@ -125,8 +126,9 @@ def test_every_module_used_is_declared(name):
     unknown = sorted(module for module in _uses(name) if module not in PIP_ONLY and module not in ROSDEP_KEYS
                      and module not in PACKAGES and module not in JAZZY)
     assert not unknown, f'{name} uses {unknown}: add each to ROSDEP_KEYS or PIP_ONLY of this test'
-    missing = sorted(f'{_key(module)} ({module})' for module, role in _uses(name).items() if _key(module)
-                     and _key(module) not in (run if role == 'run' else run | test) and (name, module) not in UNDECLARED)
+    missing = sorted(f'{_key(module)} ({module})' for module, role in _uses(name).items()
+                     if _key(module) and (name, module) not in UNDECLARED
+                     and _key(module) not in (run if role == 'run' else run | test))
     assert not missing, f'src/{name}/package.xml lacks {missing}'
 
 
