@@ -120,7 +120,8 @@ class StatePublishers:
             self._publish_status(state, now)
         if now >= self._next_diag_s:
             self._next_diag_s = max(self._next_diag_s + s.diagnostics_period_s, now)
-            diagnostics = diagnostic_array(self._control, s.backend, state, now, self.publish_stamps)
+            diagnostics = diagnostic_array(self._control, s.backend, state, now, self.publish_stamps,
+                                           self._node.get_namespace())
             diagnostics.header = self._stamps.header(now)
             self._diag_pub.publish(diagnostics)
         summary = machine_summary(self._control, state)
