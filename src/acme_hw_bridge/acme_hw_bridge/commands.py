@@ -26,7 +26,7 @@ from .control import ControlLoop
 from .drilling import DrillExecutor
 from .interlocks import CommandRefusedError
 from .motion import MotionExecutor
-from .referencing import retract_z, run_referencing
+from .referencing import go_home
 from .stamps import to_stamp
 
 __all__ = ['CommandInterfaces']
@@ -111,37 +111,10 @@ class CommandInterfaces:
     def _on_home(self, request, response):
         """Drill off, reset faults whose cause is gone, Z up, reference lost axes, then X-Y and tilts home."""
         c = self._control
-        with c.lock:
-            try:
-                state = c.require_active()
-                c.take_motion('home requested')
-                c.backend.set_drill(False)
-                c.backend.clear_faults()
-            except (CommandRefusedError, BackendError) as exc:
-                return self._refuse(response, 'home', exc)
-        c.wait_for_tick(1.0)
-        c.wait_for_tick(1.0)
-        with c.lock:
-            remaining = c.interlocks.reset()
-            state = c.state
-        success, message = True, ''
-        if not all(state.joints.referenced):
-            success, message = self._reference()
-        if success:
-            success, message = self._motion.run(tuple(ak.HOME_Q), 1.0, 0.0, None)
-        if remaining:
-            success = False
-            message = f'{message}; faults still latched: {", ".join(str(f) for f in remaining)}'
+        success, message = go_home(c, self._motion, lambda: c.active)
         response.success, response.message = success, message
         self._log_outcome('home', success, message)
         return response
-
-    def _reference(self) -> tuple[bool, str]:
-        """Z retracted, then the backend's referencing run (hard stops); (success, message). The
-        retraction checks no limit of the other joints: their positions are what is unknown (a
-        referencing run cut short leaves a tilt at its stop, beyond the joint limit)."""
-        c = self._control
-        return run_referencing(c, lambda: retract_z(c), lambda: c.active)
 
     def _on_inject_fault(self, request, response):
         """Inject a fault into the simulated machine."""

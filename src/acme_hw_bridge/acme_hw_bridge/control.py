@@ -6,6 +6,10 @@ behind one lock that every command handler takes too. Its thread ticks at a fixe
 answer each newly latched fault with the safe reaction, finish a pending brake-then-retract,
 hand the state to the publishers, wake whoever waits for a tick.
 
+Stepped instead (:meth:`ControlLoop.step`: tests and the sequencer's direct port, with
+:class:`~acme_hw_bridge.lockstep.Lockstep`), the backend advances one period and the loop ticks
+only when its owner says, and a wait for a tick asks the owner for time to pass.
+
 The safe reaction (:meth:`ControlLoop.make_safe`) is the one every cancel, fault, stop and exit
 path uses: end the running motion, drill off, brake X-Y and tilts, and once they have braked
 (or after :data:`BRAKE_TIMEOUT_S`) retract Z while the rest holds.
@@ -64,6 +68,8 @@ class ControlLoop:
         self._brake_since_s: float | None = None
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
+        self._stepped: PublishFn | None = None   # publish of the stepped loop (None: free-running or stopped)
+        self._pass_time: Callable[[], None] | None = None
 
     # ---------------------------------------------------------------- backend
     def attach(self, backend: Backend, interlocks: Interlocks, motion_limits: MotionLimits) -> None:
@@ -114,10 +120,42 @@ class ControlLoop:
             thread.join(timeout=2.0)
 
     def wait_for_tick(self, timeout_s: float) -> MachineState | None:
-        """Block until the next control tick has read the machine (or timeout); the state read."""
+        """Block until the next control tick has read the machine (or timeout); the state read.
+
+        Stepped, the wait ends at the next step only: no wall-clock timeout.
+        """
+        pass_time = self._pass_time
+        if pass_time is not None:
+            pass_time()
+            return self.state
         with self._tick_done:
             self._tick_done.wait(timeout_s)
             return self.state
+
+    # ---------------------------------------------------------------- lockstep
+    def start_stepped(self, publish: PublishFn, pass_time: Callable[[], None]) -> None:
+        """Tick only in :meth:`step` from now on (no thread), publishing through ``publish``; a wait
+        for a tick calls ``pass_time()``, which returns once the next step has ticked (see ``lockstep``)."""
+        self.stop()
+        self._stepped, self._pass_time = publish, pass_time
+
+    def stop_stepped(self) -> None:
+        """End stepping: waits for a tick are timed by the wall clock again."""
+        self._stepped = self._pass_time = None
+
+    def step(self, period_s: float) -> bool:
+        """One period of a stepped machine: the backend (``SimBackend(paced=False)``) steps ``period_s``,
+        then the control tick; False once the backend died."""
+        with self.lock:
+            backend = self.backend
+            if backend is None:
+                return False
+            try:
+                backend.step(period_s)
+            except BackendError as exc:
+                self._backend_failed(exc)
+                return False
+            return self.tick(self._stepped)
 
     def _run(self, period_s: float, publish: PublishFn) -> None:
         """Tick every ``period_s`` wall seconds until stopped; never bursts to catch up."""

@@ -13,8 +13,9 @@ import acme_kinematics as ak
 
 from .backend import BackendError
 from .control import ControlLoop
+from .interlocks import CommandRefusedError
 
-__all__ = ['REFERENCING_TIMEOUT_S', 'run_referencing', 'retract_z', 'move_home']
+__all__ = ['REFERENCING_TIMEOUT_S', 'run_referencing', 'retract_z', 'move_home', 'go_home']
 
 REFERENCING_TIMEOUT_S = 90.0     # s of backend time: X, Y and both tilts to their stops at homing speed
 _MOVE_TIMEOUT_S = 15.0           # s of backend time: the whole Z stroke at the slowest thesis speed, or X-Y home
@@ -50,6 +51,34 @@ def run_referencing(control: ControlLoop, retract: Callable[[], tuple[bool, str]
             if c.now_s - start_s > REFERENCING_TIMEOUT_S:
                 c.make_safe('referencing timed out')
                 return False, f'referencing not done within {REFERENCING_TIMEOUT_S:g} s'
+
+
+def go_home(control: ControlLoop, motion, keep_going: Callable[[], bool]) -> tuple[bool, str]:
+    """The ``home`` command: drill off, faults whose cause is gone cleared, Z up, lost axes referenced, then
+    every joint to ``acme_kinematics.HOME_Q`` through ``motion`` (a MotionExecutor); (success, message)."""
+    c = control
+    with c.lock:
+        try:
+            c.require_active()
+            c.take_motion('home requested')
+            c.backend.set_drill(False)
+            c.backend.clear_faults()
+        except (CommandRefusedError, BackendError) as exc:
+            return False, f'home refused: {exc}'
+    c.wait_for_tick(1.0)
+    c.wait_for_tick(1.0)
+    with c.lock:
+        remaining = c.interlocks.reset()
+        state = c.state
+    success, message = True, ''
+    if not all(state.joints.referenced):
+        success, message = run_referencing(c, lambda: retract_z(c), keep_going)
+    if success:
+        success, message = motion.run(tuple(ak.HOME_Q), 1.0, 0.0, None)
+    if remaining:
+        success = False
+        message = f'{message}; faults still latched: {", ".join(str(f) for f in remaining)}'
+    return success, message
 
 
 def retract_z(control: ControlLoop) -> tuple[bool, str]:

@@ -11,7 +11,7 @@ import numpy as np
 from .journal import Resume
 from .poses import format_number
 from .planning import estimate_cycle, order_holes
-from .sequence import HoleResult, JobHole, Outcome
+from .sequence import HoleCodes, HoleError, HoleResult, JobHole, Outcome
 
 __all__ = ['JobPlan', 'plan_job', 'describe_pose']
 
@@ -71,7 +71,7 @@ def plan_job(hole_ids, poses_m_rad, q, settings, start_q, resume=None, skipped=N
     holes = [JobHole(i, hole_ids[i], tuple(float(v) for v in poses_m_rad[i]), tuple(float(v) for v in q[i]))
              for i in range(len(hole_ids))]
     decisions = resume([(hole.hole_id, hole.pose_m_rad) for hole in holes]) if resume else {}
-    preset = {index: HoleResult(index, hole_ids[index], Outcome.SKIPPED, reason)
+    preset = {index: HoleResult(index, hole_ids[index], Outcome.SKIPPED, reason, codes=HoleCodes(HoleError.UNREACHABLE))
               for index, reason in (skipped or {}).items()}
     for hole in holes:
         decision, record = decisions.get(hole.hole_id, (Resume.DRILL, None))
@@ -81,7 +81,8 @@ def plan_job(hole_ids, poses_m_rad, q, settings, start_q, resume=None, skipped=N
             why = f'resolved as drilled by {record.resolved_by}' if record.resolution else 'already drilled'
             preset[hole.index] = HoleResult(hole.index, hole.hole_id, Outcome.SKIPPED,
                                             f'{why} (journal)', record.started_s, record.ended_s,
-                                            record.peak_clamp_force_n, record.drill_time_s)
+                                            record.peak_clamp_force_n, record.drill_time_s,
+                                            codes=HoleCodes(HoleError.ALREADY_DRILLED))
         elif decision is Resume.SKIP_RESOLVED:
             preset[hole.index] = HoleResult(hole.index, hole.hole_id, Outcome.SKIPPED,
                                             f'skipped: resolved as skip by {record.resolved_by} (journal)')
@@ -91,7 +92,7 @@ def plan_job(hole_ids, poses_m_rad, q, settings, start_q, resume=None, skipped=N
                 hole.index, hole.hole_id, Outcome.UNCONFIRMED,
                 f'UNCONFIRMED: {what} in an earlier run but not confirmed complete; inspect it and decide with '
                 f'acme-drill resolve JOB {hole.hole_id} --as drilled|redrill|skip (not drilled again until then)',
-                record.started_s)
+                record.started_s, codes=HoleCodes(HoleError.INTERRUPTED))
     to_drill = [hole.index for hole in holes if hole.index not in preset]
     local = order_holes(q[to_drill], start_q, settings.speeds) if settings.optimise_order \
         else list(range(len(to_drill)))

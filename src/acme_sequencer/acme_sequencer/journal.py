@@ -89,6 +89,8 @@ class HoleRecord:
     resolution: str = ''          # '' or one of RESOLUTIONS (until the hole starts again)
     resolved_by: str = ''
     details: dict = field(default_factory=dict)
+    #: error_code, move_error_code, drill_error_code, drill_inhibit of the last end ({} before codes existed)
+    codes: dict = field(default_factory=dict)
     _earlier_drill_on: bool = False   # drill_on of the tries before the current one
 
     @property
@@ -324,16 +326,17 @@ class HoleJournal:
         self._append({'event': 'drill_on', 'hole': hole_id, 't_s': float(t_s)})
 
     def hole_ended(self, hole_id, outcome, t_s, reason='', peak_clamp_force_n=float('nan'),
-                   drill_time_s=float('nan'), drill_came_on=None, details=None):
-        """Record a hole's outcome ('DRILLED' or 'FAILED'), peak clamp force (N), drill time (s).
+                   drill_time_s=float('nan'), drill_came_on=None, details=None, codes=None):
+        """Record a hole's outcome ('DRILLED' or 'FAILED'), peak clamp force (N), measured drill on-time (s).
 
-        ``drill_came_on``: False when the drill was refused (the hole may be drilled again), None when
-        unknown; ``details``: measurements for the run report (JSON values).
+        ``drill_came_on``: False when the drill never came on (refused, or the board kept its valve
+        closed: the hole may be drilled again), None when unknown; ``details``: measurements for the
+        run report (JSON values); ``codes``: the typed reason (``HoleCodes.as_dict()``).
         """
         self._append({'event': 'end', 'hole': hole_id, 'outcome': str(outcome), 'reason': reason,
                       't_s': float(t_s), 'peak_clamp_force_n': _json_float(peak_clamp_force_n),
                       'drill_time_s': _json_float(drill_time_s), 'drill_came_on': drill_came_on,
-                      'details': details or {}})
+                      'details': details or {}, 'codes': codes or {}})
 
     def hole_resolved(self, hole_id, resolution, by, note=''):
         """Record an operator's decision on an UNCONFIRMED hole (one of :data:`RESOLUTIONS`)."""
@@ -437,6 +440,7 @@ def _apply(records, job, entry):
         record.peak_clamp_force_n = _float_or_nan(entry.get('peak_clamp_force_n'))
         record.drill_time_s = _float_or_nan(entry.get('drill_time_s'))
         record.details = dict(entry.get('details') or {})
+        record.codes = dict(entry.get('codes') or {})
         if entry.get('drill_came_on') is False:
             record.drill_on = record._earlier_drill_on   # the bridge refused: never on in this try
     elif event == 'resolve':

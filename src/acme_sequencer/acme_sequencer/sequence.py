@@ -15,8 +15,14 @@ owns every decision: the hole order, each hole's outcome, the journal records an
 Fault policy (:data:`DEFAULT_FAULT_POLICY`): clamp force not reached in time fails the hole and the
 job goes on with the next one (the thesis' failures near fixture bolts: no room for the nose), unless
 ``max_consecutive_failures`` holes failed in a row; vacuum loss (ACME may be sliding: the holes'
-reference is lost), a bridge fault, a lost bridge, a journal write that failed (disk full, read-only:
-what happens could no longer be recorded) and a cancel stop the job.
+reference is lost), a drill that did not run its on-time (the board kept or closed its valve: air,
+clamp, vacuum, a stop), a bridge fault, a lost bridge, a journal write that failed (disk full,
+read-only: what happens could no longer be recorded) and a cancel stop the job.
+
+A hole is DRILLED only when the drill ran: the runner reports PHASE_DONE from DRILLING only with a
+measured on-time of at least the requested one (or the feed end reached). Every other hole carries
+:class:`HoleCodes`: why (:class:`HoleError`, the ``acme_msgs/HoleResult`` constants) and the
+bridge's MoveTo / Drill codes and the board's inhibit reason behind it.
 
 Outcome labels say what happened: a hole whose drill never came on (the bridge refused it) is FAILED
 and may be drilled again; one whose drill may have come on is FAILED "partly drilled" and stays
@@ -25,10 +31,10 @@ resumes its motion: a new goal starts again from homing, and the journal decides
 """
 import math
 from dataclasses import dataclass
-from enum import Enum
+from enum import Enum, IntEnum
 
-__all__ = ['Phase', 'Event', 'Outcome', 'Continuation', 'DEFAULT_FAULT_POLICY', 'JobHole', 'HoleResult',
-           'TaskSequence', 'TERMINAL_PHASES', 'HOLE_PHASES_IN_ORDER', 'PLACEMENT_PROMPT']
+__all__ = ['Phase', 'Event', 'Outcome', 'HoleError', 'HoleCodes', 'Continuation', 'DEFAULT_FAULT_POLICY', 'JobHole',
+           'HoleResult', 'TaskSequence', 'TERMINAL_PHASES', 'HOLE_PHASES_IN_ORDER', 'PLACEMENT_PROMPT']
 
 
 #: What the operator (or the cell) is asked to do when the sequence waits for placement.
@@ -68,6 +74,7 @@ class Event(Enum):
     BRIDGE_LOST = 'bridge_lost'
     JOURNAL_ERROR = 'journal_error'
     CANCEL = 'cancel'
+    DRILL_FAILED = 'drill_failed'
 
 
 class Outcome(Enum):
@@ -77,6 +84,49 @@ class Outcome(Enum):
     FAILED = 1
     SKIPPED = 2
     UNCONFIRMED = 3
+
+
+class HoleError(IntEnum):
+    """Why a hole is not DRILLED; values equal the ``acme_msgs/HoleResult`` error constants (a test checks)."""
+
+    NONE = 0
+    UNREACHABLE = 1
+    ALREADY_DRILLED = 2
+    MOVE_FAILED = 3
+    CLAMP_FAILED = 4
+    DRILL_FAILED = 5
+    FAULT = 6
+    CANCELED = 7
+    NOT_STARTED = 8
+    INTERRUPTED = 9
+
+
+@dataclass(frozen=True)
+class HoleCodes:
+    """The typed part of a hole's outcome: its error and the bridge's codes behind it.
+
+    ``move_error``: ``MoveTo.Result.error_code`` when positioning or the press failed;
+    ``drill_error`` and ``drill_inhibit``: ``Drill.Result.error_code`` and the board's
+    ``ToolState.INHIBIT_*`` when the drill did not run its time. None: from the event.
+    """
+
+    error: HoleError = None
+    move_error: int = 0
+    drill_error: int = 0
+    drill_inhibit: int = 0
+
+    def as_dict(self):
+        """The journal's and the run report's form (JSON values)."""
+        return {'error_code': int(self.error or 0), 'move_error_code': int(self.move_error),
+                'drill_error_code': int(self.drill_error), 'drill_inhibit': int(self.drill_inhibit)}
+
+
+#: The HoleError of a hole failed by each event (unless the runner names another).
+EVENT_HOLE_ERRORS = {
+    Event.CLAMP_TIMEOUT: HoleError.CLAMP_FAILED,
+    Event.DRILL_FAILED: HoleError.DRILL_FAILED,
+    Event.CANCEL: HoleError.CANCELED,
+}
 
 
 class Continuation(Enum):
@@ -95,6 +145,7 @@ DEFAULT_FAULT_POLICY = {
     Event.JOURNAL_ERROR: Continuation.STOP,
     Event.CANCEL: Continuation.STOP,
     Event.ATTACH_FAILED: Continuation.STOP,
+    Event.DRILL_FAILED: Continuation.STOP,
 }
 
 
@@ -122,6 +173,13 @@ class HoleResult:
     drill_time_s: float = math.nan
     #: Measurements for the run report (measured pose, mean force, feed end, vibration, wall times...).
     details: dict = None
+    #: Why it is not DRILLED, typed (NONE when it is).
+    codes: HoleCodes = HoleCodes(HoleError.NONE)
+
+    @property
+    def error(self):
+        """The HoleError (NONE for a DRILLED hole)."""
+        return self.codes.error or HoleError.NONE
 
 
 class TaskSequence:
@@ -203,7 +261,7 @@ class TaskSequence:
         return self._enter(Phase.HOMING, t_s)
 
     def handle(self, event, t_s, detail='', peak_clamp_force_n=math.nan, drill_time_s=math.nan, drill_came_on=None,
-               details=None):
+               details=None, codes=None):
         """Report how the current phase's action ended; returns the next phase.
 
         Parameters
@@ -219,6 +277,8 @@ class TaskSequence:
             False: the drill was refused and never came on (the hole may be drilled again); None: unknown.
         details : dict, optional
             The hole's measurements for the journal and the run report.
+        codes : HoleCodes, optional
+            The typed reason of a failed hole (default: the event's HoleError).
         """
         if self.phase in TERMINAL_PHASES or self.phase is Phase.IDLE:
             raise ValueError(f'expected a running sequence, got phase {self.phase.name} (event {event.name})')
@@ -239,7 +299,7 @@ class TaskSequence:
             self._finish_stopped(Phase.CANCELLED if self.fault[0] is Event.CANCEL else Phase.FAULTED,
                                  f'{self.fault[1]}; then {detail}: drill off and Z retraction not confirmed')
             return self.phase
-        self._fail_current_hole(event, detail, t_s, peak_clamp_force_n, drill_time_s, drill_came_on, details)
+        self._fail_current_hole(event, detail, t_s, peak_clamp_force_n, drill_time_s, drill_came_on, details, codes)
         return self._safe_after(event, detail, t_s)
 
     def _safe_after(self, event, detail, t_s):
@@ -266,7 +326,7 @@ class TaskSequence:
                                     peak_clamp_force_n, drill_time_s, details))
             self.consecutive_failures = 0
             if not self._write('hole_ended', hole.hole_id, Outcome.DRILLED.name, t_s, '', peak_clamp_force_n,
-                               drill_time_s, True, details):
+                               drill_time_s, True, details, HoleCodes(HoleError.NONE).as_dict()):
                 # Drilled, but not recorded: a later goal finds it started and not ended (UNCONFIRMED).
                 return self._journal_failed(t_s, 'the hole is drilled but its end is not journalled')
             return self._enter(Phase.RETRACTING, t_s)
@@ -317,7 +377,7 @@ class TaskSequence:
         hole = self.current
         if hole is not None and hole.index not in self.results:
             self._record(HoleResult(hole.index, hole.hole_id, Outcome.FAILED, f'{Event.JOURNAL_ERROR.value}: {detail}',
-                                    self._hole_start_s, t_s))
+                                    self._hole_start_s, t_s, codes=HoleCodes(HoleError.FAULT)))
         return self._safe_after(Event.JOURNAL_ERROR, detail, t_s)
 
     def _enter(self, phase, t_s):
@@ -339,10 +399,14 @@ class TaskSequence:
         return phase
 
     def _fail_current_hole(self, event, detail, t_s, peak_clamp_force_n, drill_time_s, drill_came_on=None,
-                           details=None):
+                           details=None, codes=None):
         hole = self.current
         if hole is None or hole.index in self.results or self.phase not in HOLE_PHASES_IN_ORDER:
             return
+        codes = codes or HoleCodes()
+        if codes.error is None:
+            codes = HoleCodes(EVENT_HOLE_ERRORS.get(event, HoleError.FAULT), codes.move_error, codes.drill_error,
+                              codes.drill_inhibit)
         outcome = Outcome.FAILED
         reason = f'{event.value} during {self.phase.value}: {detail}'
         if not self._drill_started:
@@ -352,10 +416,10 @@ class TaskSequence:
         else:
             reason += ' (drill had started: partly drilled, inspect the hole)'
         self._record(HoleResult(hole.index, hole.hole_id, outcome, reason, self._hole_start_s, t_s,
-                                peak_clamp_force_n, drill_time_s, details))
+                                peak_clamp_force_n, drill_time_s, details, codes))
         # A failed write here changes nothing more: the job stops for this fault anyway.
         self._write('hole_ended', hole.hole_id, outcome.name, t_s, reason, peak_clamp_force_n, drill_time_s,
-                    drill_came_on, details)
+                    drill_came_on, details, codes.as_dict())
         self.consecutive_failures += 1
 
     def _finish_stopped(self, phase, why):
@@ -363,7 +427,8 @@ class TaskSequence:
             if index not in self.results:
                 hole = self.holes[index]
                 self.results[index] = HoleResult(index, hole.hole_id, Outcome.SKIPPED,
-                                                 f'not attempted: job stopped ({why})')
+                                                 f'not attempted: job stopped ({why})',
+                                                 codes=HoleCodes(HoleError.NOT_STARTED))
         self.message = why
         self.phase = phase
 

@@ -1,10 +1,14 @@
-"""`SimBackend`: the simulated ACME behind the bridge's backend contract, stepped in its own thread.
+"""`SimBackend`: the simulated ACME behind the bridge's backend contract, in lockstep or paced.
 
-Sim time advances at ``real_time_factor`` times the wall clock, in fixed physics steps of
-``step_s``. When the host cannot keep up, or stalls the process (a loaded machine), sim time runs
-slower or pauses instead of jumping: one burst of steps catches up at most ``_MIN_BURST_STEPS``
-steps (or a few normal bursts at high speed-up), so the bridge never sees a gap in the samples
-larger than that (the achieved factor is :attr:`SimBackend.achieved_real_time_factor`).
+:meth:`SimBackend.step` advances the machine by whole physics steps of ``step_s`` (the commands
+given so far act, the next read sees the result), as a ros2_control hardware interface's
+read/write cycle does: whoever owns the loop decides when time passes. Built ``paced=False`` the
+machine moves only when stepped (tests, the sequencer's direct port); paced (the bridge), a thread
+of its own is the driver that steps it at ``real_time_factor`` times the wall clock. When the host
+cannot keep up, or stalls the process (a loaded machine), sim time runs slower or pauses instead
+of jumping: one burst of steps catches up at most ``_MIN_BURST_STEPS`` steps (or a few normal
+bursts at high speed-up), so the bridge never sees a gap in the samples larger than that (the
+achieved factor is :attr:`SimBackend.achieved_real_time_factor`).
 """
 from __future__ import annotations
 
@@ -29,7 +33,7 @@ _BURST_FACTOR = 4              # ... or this many times a normal burst at high s
 
 
 class SimBackend(Backend):
-    """Backend that runs a :class:`SimMachine` in real time or a multiple of it.
+    """Backend that runs a :class:`SimMachine`, stepped by its owner or paced by the wall clock.
 
     Parameters
     ----------
@@ -37,13 +41,17 @@ class SimBackend(Backend):
         The machine; a fresh machine is built at every :meth:`open`.
     geometry : acme_kinematics.Geometry, optional
         The kinematic model (default: Table 4-1): where the nose is and where its tool axis points.
+    paced : bool
+        True: :meth:`open` starts the driver thread that steps the machine in real time (times
+        ``real_time_factor``); False: time passes only in :meth:`step`.
     """
 
     simulated_clock = True
 
-    def __init__(self, config: SimConfig | None = None, geometry: ak.Geometry | None = None):
+    def __init__(self, config: SimConfig | None = None, geometry: ak.Geometry | None = None, paced: bool = True):
         self.config = config if config is not None else SimConfig()
         self.geometry = geometry or ak.Geometry()
+        self.paced = paced
         self._lock = threading.Lock()
         self._machine: SimMachine | None = None
         self._thread: threading.Thread | None = None
@@ -57,13 +65,14 @@ class SimBackend(Backend):
 
     # ---------------------------------------------------------------- life cycle
     def open(self) -> None:
-        """Build the machine and start the stepping thread."""
+        """Build the machine (and, paced, start the driver thread)."""
         if self.is_open:
             return
         self._machine = SimMachine(self.config, self.geometry)
         self._stop.clear()
-        self._thread = threading.Thread(target=self._run, name='acme-sim', daemon=True)
-        self._thread.start()
+        if self.paced:
+            self._thread = threading.Thread(target=self._run, name='acme-sim', daemon=True)
+            self._thread.start()
 
     def close(self) -> None:
         """Drill off, motion stopped, stepping thread ended."""
@@ -95,6 +104,19 @@ class SimBackend(Backend):
     def machine(self) -> SimMachine:
         """The simulated machine (ground truth for tests); raises BackendNotOpenError when closed."""
         return self._require()
+
+    def step(self, duration_s: float = 0.0) -> int:
+        """Advance the machine by whole physics steps covering ``duration_s`` (at least one); the count.
+
+        The commands given before act during these steps; the reads after see their end.
+        """
+        machine = self._require()
+        dt = self.config.step_s
+        steps = max(1, int(math.ceil(duration_s / dt - 1e-9)))
+        with self._lock:
+            for _ in range(steps):
+                machine.step(dt)
+        return steps
 
     # ---------------------------------------------------------------- contract
     def now_s(self) -> float:
@@ -155,6 +177,7 @@ class SimBackend(Backend):
             getattr(machine, method)(*args)
 
     def _run(self) -> None:
+        """The pacing driver: :meth:`step` as often as the wall clock (times the factor) says."""
         machine = self._machine
         dt = self.config.step_s
         factor = self.config.real_time_factor
@@ -165,11 +188,9 @@ class SimBackend(Backend):
         while not self._stop.is_set():
             sim_target = sim_anchor + (time.monotonic() - wall_anchor) * factor
             steps = 0
-            with self._lock:
-                while machine.time_s + 0.5 * dt <= sim_target and steps < max_steps:
-                    machine.step(dt)
-                    steps += 1
-                sim_now = machine.time_s
+            while machine.time_s + 0.5 * dt <= sim_target and steps < max_steps:
+                steps += self.step()
+            sim_now = machine.time_s
             if steps == max_steps:
                 # Behind: re-anchor so that sim time pauses instead of racing to catch up.
                 wall_anchor, sim_anchor = time.monotonic(), sim_now
