@@ -68,8 +68,10 @@ browser:
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver; \
 	fi
 
+# The suite's wall time is printed at its end (the target: 6 minutes on the 2-core machine).
 test: env browser
-	$(PY) -m pytest tests
+	@start=$$(date +%s); $(PY) -m pytest tests; status=$$?; \
+		echo "make test: $$(( $$(date +%s) - start )) s wall"; exit $$status
 
 # make bench: every figure in about 15 minutes on 2 cores (the live AVC loop 6 x 20 s, a 150-hole memory job,
 # the AVC plant set without its drilling runs or its sine sweep);

@@ -4,7 +4,8 @@
 sequencer nodes in this process, in a namespace of its own. ``Client``: a DrillClient plus the
 bridge's services and a record of the machine (drill-on edges with the joints, the handshake).
 Fixtures: ``graph`` (one per module), ``client`` (its Client, faults cleared), ``new_client``
-(a Client factory for graphs started otherwise), ``sim_speed``.
+(a Client factory for graphs started otherwise), ``sim_speed``. Every test that uses the ``ros``
+context is marked ``graph``, the others ``pure`` (pytest.ini's tiers).
 """
 import os
 import subprocess
@@ -190,6 +191,14 @@ class Client:
             counts[hole.hole_id] = sum(1 for start in self.drill_starts
                                        if np.allclose(start[1:3], q[1:3], atol=0.001))
         return counts
+
+
+def pytest_collection_modifyitems(config, items):
+    """The tiers: ``graph`` for a test on a ROS context (directly or through a graph), else ``pure``."""
+    here = os.path.dirname(__file__)
+    for item in items:
+        if os.path.dirname(str(item.path)) == here:
+            item.add_marker(pytest.mark.graph if 'ros' in item.fixturenames else pytest.mark.pure)
 
 
 @pytest.fixture(scope='session')

@@ -61,6 +61,8 @@ class DirectPort:
         self.settings = settings or BridgeSettings()
         self.stats = PlantStats()
         self.time_limit_s = time_limit_s
+        #: ``observe(state, now_s)`` called at every control tick (lock held): a test's record of the machine.
+        self.observers = []
         self.backend = SimBackend(dataclasses.replace(sim, real_time_factor=1.0), geometry, paced=False)
         self.control = ControlLoop(_Log(), lambda: True, lambda was_active: None)
         self.motion = MotionExecutor(self.control, lambda: self.settings, lambda: True)
@@ -118,6 +120,8 @@ class DirectPort:
         for sample in samples:
             self.stats.add_force(sample.force_n)
         self.stats.add_tool(state.tool.feed_at_end)
+        for observe in self.observers:
+            observe(state, now)
 
     def _start(self, work):
         """Run ``work(handle)`` in a lockstep executor thread; the handle's result is its return value."""
