@@ -49,7 +49,7 @@ def cycle_time(context, holes, speed, journal_dir, load_cell_hz):
     from rclpy.parameter import Parameter
 
     from acme_sequencer.cell import GraphProcesses
-    from acme_sequencer.drill_cli import DrillClient
+    from acme_sequencer.drill_client import DrillClient
     from acme_sequencer.report import mean_hole_cycle_s, phase_breakdown
     from acme_common.graph import graph_ros_args
     from acme_sequencer.sequencer_node import SequencerNode
@@ -91,7 +91,7 @@ def cycle_time(context, holes, speed, journal_dir, load_cell_hz):
 def memory(context, hole_count, journal_dir, speed):
     """RSS of a sequencer process along a ``hole_count``-hole job at maximum sim speed."""
     from acme_sequencer.cell import GraphProcesses
-    from acme_sequencer.drill_cli import DrillClient
+    from acme_sequencer.drill_client import DrillClient
     from acme_sequencer.poses import HolePose
 
     # A grid over the workspace (spacing above min_hole_spacing_m: 5.4 mm for 1,000 holes), shuffled so

@@ -5,7 +5,7 @@ sequencer nodes in this process, in a namespace of its own. ``Client``: a DrillC
 bridge's services and a record of the machine (drill-on edges with the joints, the handshake).
 Fixtures: ``graph`` (one per module), ``client`` (its Client, faults cleared), ``new_client``
 (a Client factory for graphs started otherwise), ``sim_speed``. Every test that uses the ``ros``
-context is marked ``graph``, the others ``pure`` (pytest.ini's tiers).
+context is marked ``graph`` and so is every test of PROCESS_MODULES, the others ``pure`` (pytest.ini's tiers).
 """
 import os
 import subprocess
@@ -85,7 +85,7 @@ class Client:
         from acme_common.conversions import joint_state_to_vector
         from acme_msgs.msg import CellHandshake, ToolState
         from acme_msgs.srv import InjectFault
-        from acme_sequencer.drill_cli import DrillClient
+        from acme_sequencer.drill_client import DrillClient
 
         self.drill_client = DrillClient(namespace, context=context)
         node = self.drill_client.node
@@ -193,12 +193,17 @@ class Client:
         return counts
 
 
+#: Modules whose tests start graphs or commands in processes of their own.
+PROCESS_MODULES = {'test_cell', 'test_cell_runner', 'test_curved_panel'}
+
+
 def pytest_collection_modifyitems(config, items):
-    """The tiers: ``graph`` for a test on a ROS context (directly or through a graph), else ``pure``."""
+    """The tiers: ``graph`` for a test on a ROS context or in processes of its own, else ``pure``."""
     here = os.path.dirname(__file__)
     for item in items:
         if os.path.dirname(str(item.path)) == here:
-            item.add_marker(pytest.mark.graph if 'ros' in item.fixturenames else pytest.mark.pure)
+            graph = 'ros' in item.fixturenames or item.path.stem in PROCESS_MODULES
+            item.add_marker(pytest.mark.graph if graph else pytest.mark.pure)
 
 
 @pytest.fixture(scope='session')

@@ -21,13 +21,12 @@ from acme_sequencer.sequence import HoleError, Outcome, Phase
 from acme_sequencer.settings import SequencerSettings
 from acme_sequencer.validation import JobRequest, MachineLimits, core_reach
 
-pytestmark = pytest.mark.pure
-
 SAMPLES = Path(__file__).resolve().parents[2] / 'samples'
 GRID = load_poses(SAMPLES / 'grid_5x10.txt')
 PANEL_Z_M = -0.02775   # the sim panel (d1 = 0.030 m)
 QUICK_DRILL_S = 1.0    # the goal's drill time where the test is not about drilling
 RETRACTED_D1_M = 0.076 - 0.001
+
 
 class Cell:
     """A JobRunner on a DirectPort with the listener a cell would be: it records the handshake and the

@@ -6,7 +6,8 @@ import math
 import pytest
 
 from acme_sequencer import drill_cli
-from acme_sequencer.drill_cli import job_id_for, last_unfinished_job, main as drill_main
+from acme_sequencer.drill_cli import main as drill_main
+from acme_sequencer.job_naming import job_id_for, last_unfinished_job
 from acme_sequencer.journal import HoleJournal, JournalError, Resume
 from acme_sequencer.poses import HolePose
 from acme_sequencer.settings import SequencerSettings

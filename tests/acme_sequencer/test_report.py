@@ -39,7 +39,7 @@ def test_table_and_files(tmp_path):
 def test_phases_the_client_saw_before_the_first_force_sample_take_that_sample_s_time():
     """One time base, the bridge's: a phase seen before any clamp-force sample is not stamped with the
     client's own clock (wall time beside the sim's, which gave `make demo` a negative cycle time)."""
-    from acme_sequencer.drill_cli import JobRun
+    from acme_sequencer.drill_client import JobRun
     run = JobRun('job')
     run.add_event('homing', '')
     run.add_event('positioning', 'A')

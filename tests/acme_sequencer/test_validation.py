@@ -85,6 +85,18 @@ def test_holes_closer_than_the_minimum_spacing_are_refused_naming_both(offset_m,
         validate([HOLES[0], HOLES[2], twin])
 
 
+@pytest.mark.parametrize('skip_unreachable', [False, True])
+def test_a_non_finite_hole_is_refused_naming_it_and_the_spacing_is_checked_over_the_others(skip_unreachable):
+    # A goal sent directly (not read from a file): two holes at the same place and one NaN hole.
+    twin = HolePose('A2', HOLES[0].position_m, 0.0, 0.0, 'goal hole 2')
+    nan = HolePose('N', (math.nan, 0.26, Z_PANEL), 0.0, 0.0, 'goal hole 3')
+    with pytest.raises(JobValidationError) as refused:
+        validate([HOLES[0], HOLES[2], twin, nan], skip_unreachable=skip_unreachable)
+    message = str(refused.value)
+    assert "goal hole 3: field X Y Z A B: hole 'N' (index 3): expected finite numbers, got nan" in message
+    assert "goal hole 2: field X Y Z: hole 'A2' is 0.00 mm from hole 'A' (p.txt:1)" in message
+
+
 def _hole_at_d1(d1_m, hole_id='E', source='p.txt:9'):
     q = ak.HOME_Q.copy()
     q[0] = d1_m

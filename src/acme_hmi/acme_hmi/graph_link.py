@@ -2,7 +2,7 @@
 
 Watches the bridge's ``motor_states``, ``clamp_force``, ``vacuum``, ``tool_state``, the AVC's
 ``avc/telemetry`` and the sequencer's latched ``cell_handshake``; sends jobs to the sequencer's
-``drill_sequence`` action (through :class:`acme_sequencer.drill_cli.DrillClient`, the client that
+``drill_sequence`` action (through :class:`acme_sequencer.drill_client.DrillClient`, the client that
 ``acme-drill`` uses), ``confirm_placement`` and ``release``; calls the bridge's ``stop_all`` and
 ``home`` and jogs with its ``move_to`` action. It decides nothing about the machine: every
 interlock is the bridge's and every step of a job the sequencer's.
@@ -63,7 +63,7 @@ class GraphLink:
 
         from acme_msgs.action import MoveTo
         from acme_msgs.msg import AvcTelemetry, CellHandshake, ClampForce, ToolState, VacuumState
-        from acme_sequencer.drill_cli import DrillClient
+        from acme_sequencer.drill_client import DrillClient
 
         self.limits = limits
         self.report_dir = report_dir
@@ -200,7 +200,7 @@ class GraphLink:
         The job id is ``<program>--<panel>`` as acme-drill names it (a new one per start without a panel
         id); ``resume`` continues that panel's unfinished job. The run goes on in a thread.
         """
-        from acme_sequencer.drill_cli import job_id_for
+        from acme_sequencer.job_naming import job_id_for
         if self.job.running:
             return False, 'a job is running'
         if not preview.ok:
@@ -215,7 +215,7 @@ class GraphLink:
         return True, f'job {job_id} sent ({len(preview.holes)} holes{", resuming" if resume else ""})'
 
     def _run_job(self, preview, job_id, request, identity):
-        from acme_sequencer.drill_cli import JobRun
+        from acme_sequencer.drill_client import JobRun
         from acme_sequencer.report import write_report
         logger = self.node.get_logger()
         run = JobRun(job_id, status='ended')

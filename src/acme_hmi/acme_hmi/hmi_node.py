@@ -102,7 +102,7 @@ def _serve(args, settings, listener, host, port, token, pin):
     import uvicorn
     from rclpy.signals import SignalHandlerOptions
 
-    from acme_sequencer.drill_cli import _settings
+    from acme_sequencer.settings import configured_settings
     from acme_sequencer.validation import MachineLimits
 
     from .access import CommandLog, ControlDesk
@@ -118,7 +118,7 @@ def _serve(args, settings, listener, host, port, token, pin):
     link = GraphLink(args.namespace, limits.joints, report_dir, settings['stale_after_s'])
     try:
         config = PanelConfig(settings['push_rate_hz'], settings['jog_deadman_s'], token, settings['jog_speed_scale'])
-        app = create_app(link, ControlDesk(pin), CommandLog(settings['command_log']), programs, _settings(None),
+        app = create_app(link, ControlDesk(pin), CommandLog(settings['command_log']), programs, configured_settings(),
                          limits, config)
         shown = host if _is_loopback(host) or host not in ('0.0.0.0', '::') else socket.gethostname()
         url = f'http://{shown}:{port}/' + (f'?token={token}' if token else '')

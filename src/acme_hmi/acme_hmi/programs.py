@@ -11,7 +11,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from acme_sequencer.drill_cli import program_name
+from acme_sequencer.job_naming import program_name
 from acme_sequencer.poses import PosesFileError, WorkspaceBox, parse_poses, program_hash
 from acme_sequencer.validation import JobRequest, JobValidationError, validate_job
 

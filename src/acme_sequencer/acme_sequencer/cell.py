@@ -297,7 +297,7 @@ CURVED_PANELS = {
 }
 
 
-def _sample(name):
+def sample_path(name):
     here = Path(__file__).resolve()
     for candidate in (Path('samples') / name, here.parents[3] / 'samples' / name,
                       Path(sys.prefix) / 'share' / 'acme_sequencer' / 'samples' / name):
@@ -324,12 +324,12 @@ def main(argv=None):
     bridge_params, request = {}, JobRequest()
     try:
         if args.panel == 'plane':
-            poses_path = args.poses or _sample('grid_5x10.txt')
+            poses_path = args.poses or sample_path('grid_5x10.txt')
             holes = load_poses(poses_path)[:args.holes]
         else:
             program, placement, bridge_params = CURVED_PANELS[args.panel]
-            poses_path = args.poses or _sample(program)
-            holes = load_cad_holes(poses_path, load_placement(_sample(placement)), geometry, configured.joints)
+            poses_path = args.poses or sample_path(program)
+            holes = load_cad_holes(poses_path, load_placement(sample_path(placement)), geometry, configured.joints)
             holes = holes[:args.holes]
             request = JobRequest(skip_unreachable=True)   # the report names what this model cannot reach
     except (PosesFileError, FileNotFoundError) as error:
@@ -379,7 +379,9 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    from .drill_cli import DrillClient, finish_run, job_id_for, program_name, run_with_progress
+    from .drill_cli import finish_run, run_with_progress
+    from .drill_client import DrillClient
+    from .job_naming import job_id_for, program_name
 
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     client = DrillClient(graph.namespace, node_name='cell', geometry=geometry)

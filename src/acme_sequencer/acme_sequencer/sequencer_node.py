@@ -194,7 +194,14 @@ class SequencerNode(Node):
     _feedback_phase = None
 
     def log(self, level, message):
-        getattr(self.get_logger(), level)(message)
+        # rclpy wants one severity per call site, hence a call per level.
+        logger = self.get_logger()
+        if level == 'error':
+            logger.error(message)
+        elif level == 'warning':
+            logger.warning(message)
+        else:
+            logger.info(message)
 
     # ---- translation ---------------------------------------------------------------------------
 

@@ -13,7 +13,8 @@ import yaml
 
 from .planning import ActuatorSpeeds, CycleParams
 
-__all__ = ['RETRACT_MODES', 'SequencerSettings', 'load_settings', 'default_journal_dir', 'software_version']
+__all__ = ['RETRACT_MODES', 'SequencerSettings', 'load_settings', 'configured_settings', 'default_journal_dir',
+           'software_version']
 
 _DRILL_END_MODES = ('time', 'feed_sensor')
 #: Retract heights between holes: ``clearance`` (clearance_m above the panel), ``safe``
@@ -228,3 +229,14 @@ def _coerce(name, kind, value):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f'{name}: expected a number, got {value!r}')
     return float(value)
+
+
+def configured_settings(path=None):
+    """The settings of ``path``, else of the configured config/sequencer.yaml, else the defaults."""
+    if path is not None:
+        return load_settings(path)
+    try:
+        from acme_common.config_files import find_config
+        return load_settings(find_config('sequencer.yaml'))
+    except FileNotFoundError:
+        return SequencerSettings()

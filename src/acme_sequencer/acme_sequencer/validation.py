@@ -258,7 +258,20 @@ def validate_job(holes, request, settings, limits=None, resume=None, reach=None,
                                                                 f'{_where(holes[first_seen[hole.hole_id]], first_seen[hole.hole_id])})'))
         else:
             first_seen[hole.hole_id] = number
-    problems += _spacing_problems(holes, settings.min_hole_spacing_m)
+    # A non-finite pose (a goal sent directly, not read from a file) is refused whatever is skipped,
+    # and the spacing check runs over every other hole.
+    finite = []
+    for number, hole in enumerate(holes):
+        pose = (*hole.position_m, hole.tilt_a_rad, hole.tilt_b_rad)
+        if all(math.isfinite(v) for v in pose):
+            finite.append(number)
+        else:
+            problems.append(Problem(_where(hole, number), 'X Y Z A B',
+                                    f'hole {hole.hole_id!r} (index {number}): expected finite numbers, got '
+                                    f'{", ".join(format(v, "g") for v in pose)}'))
+    problems += _spacing_problems(holes, finite, settings.min_hole_spacing_m)
+    if len(finite) < len(holes):
+        raise JobValidationError(problems)
     q, reaches = (reach or core_reach(limits))(holes)
     q = np.asarray(q, dtype=float).reshape(-1, 5)
     skipped = {}
@@ -315,17 +328,19 @@ def _where(hole, number):
     return hole.source or f'hole #{number} ({hole.hole_id})'
 
 
-def _spacing_problems(holes, min_spacing_m):
-    """Pairs of holes closer than ``min_spacing_m`` (a KD-tree: O(N log N), no N x N matrix)."""
+def _spacing_problems(holes, numbers, min_spacing_m):
+    """Pairs of the holes ``numbers`` (finite poses) closer than ``min_spacing_m`` (a KD-tree: O(N log N), no
+    N x N matrix)."""
     from scipy.spatial import cKDTree
 
-    positions = np.array([h.position_m for h in holes], dtype=float).reshape(-1, 3)
-    if len(positions) < 2 or not np.all(np.isfinite(positions)):
+    positions = np.array([holes[n].position_m for n in numbers], dtype=float).reshape(-1, 3)
+    if len(positions) < 2:
         return []
     pairs = sorted(cKDTree(positions).query_pairs(min_spacing_m, output_type='ndarray').tolist())
     problems = []
-    for first, second in pairs:
-        distance = float(np.linalg.norm(positions[first] - positions[second]))
+    for i, j in pairs:
+        first, second = numbers[i], numbers[j]
+        distance = float(np.linalg.norm(positions[i] - positions[j]))
         problems.append(Problem(_where(holes[second], second), 'X Y Z',
                                 f'hole {holes[second].hole_id!r} is {distance * 1e3:.2f} mm from hole '
                                 f'{holes[first].hole_id!r} ({_where(holes[first], first)}), closer than '

@@ -179,12 +179,12 @@ def main(argv=None):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    from acme_sequencer.cell import GraphProcesses, _sample
+    from acme_sequencer.cell import GraphProcesses, sample_path
     from acme_sequencer.commander import AcmeCommander, TaskResult
     from acme_sequencer.poses import PosesFileError, load_poses
 
     try:
-        holes = load_poses(args.poses or _sample('grid_5x10.txt'))
+        holes = load_poses(args.poses or sample_path('grid_5x10.txt'))
     except (PosesFileError, FileNotFoundError) as error:
         print(f'acme-ur-cell: {error}', file=sys.stderr)
         return 2
