@@ -145,3 +145,12 @@ def test_events_out_of_place_are_refused():
     sequence.start(0.0)
     with pytest.raises(ValueError, match='expected phase CLAMPING, got HOMING'):
         sequence.handle(Event.CLAMP_TIMEOUT, 1.0)
+
+
+def test_the_hole_errors_are_the_interface_constants():
+    from acme_msgs.msg import HoleResult as HoleResultMsg
+
+    from acme_sequencer.sequence import HoleError
+    constants = {name: getattr(HoleResultMsg, name) for name in dir(HoleResultMsg)
+                 if name.isupper() and name not in ('DRILLED', 'FAILED', 'SKIPPED', 'UNCONFIRMED', 'SLOT_TYPES')}
+    assert {e.name: e.value for e in HoleError} == constants

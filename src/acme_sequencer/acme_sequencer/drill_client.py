@@ -86,7 +86,8 @@ class JobRun:
             rows.append(HoleRow(h.index, h.id, Outcome(h.outcome), h.reason, h.peak_clamp_force, h.drill_time,
                                 commanded, _mm_deg(h.measured_pose) if len(h.measured_pose) == 5 else (),
                                 h.mean_clamp_force, h.feed_end_reached, h.vibration_rms, h.avc_state, h.start_utc,
-                                h.end_utc, h.normality_error))
+                                h.end_utc, h.normality_error, h.error_code, h.move_error_code, h.drill_error_code,
+                                h.drill_inhibit))
         return rows
 
     def job_info(self):

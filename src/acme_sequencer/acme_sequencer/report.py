@@ -46,6 +46,20 @@ class HoleRow:
     end_utc: float = math.nan
     #: rad, tool axis vs the surface normal at the drill (NaN: unknown); beyond the tolerance: flagged
     normality_error_rad: float = math.nan
+    #: Why it is not DRILLED (HoleResult error codes: HoleError, MoveError, DrillError, ToolState.INHIBIT_*).
+    error_code: int = 0
+    move_error_code: int = 0
+    drill_error_code: int = 0
+    drill_inhibit: int = 0
+
+    def error_names(self):
+        """The codes by name for the report: hole error, move error, drill error, the board's inhibit reason."""
+        from acme_hw_bridge.outcomes import DrillError, MoveError
+
+        from .job_runner import INHIBIT_REASONS
+        from .sequence import HoleError
+        return (HoleError(self.error_code).name, MoveError(self.move_error_code).name,
+                DrillError(self.drill_error_code).name, INHIBIT_REASONS.get(self.drill_inhibit, str(self.drill_inhibit)))
 
     @property
     def normality_flag(self):
@@ -121,7 +135,7 @@ HOLE_COLUMNS = ['index', 'hole_id', 'outcome', 'peak_clamp_force_n', 'drill_time
                 'commanded_x_mm', 'commanded_y_mm', 'commanded_z_mm', 'commanded_a_deg', 'commanded_b_deg',
                 'measured_x_mm', 'measured_y_mm', 'measured_z_mm', 'measured_a_deg', 'measured_b_deg',
                 'mean_clamp_force_n', 'feed_end_reached', 'vibration_rms_m_s2', 'avc_state', 'start_utc', 'end_utc',
-                'normality_error_deg', 'normality_flag']
+                'normality_error_deg', 'normality_flag', 'error', 'move_error', 'drill_error', 'drill_inhibit']
 
 
 def write_report(directory, stem, rows, events, trace, job=None):
@@ -140,7 +154,7 @@ def write_report(directory, stem, rows, events, trace, job=None):
                              _csv_float(row.drill_time_s), row.reason, *poses, _csv_float(row.mean_clamp_force_n),
                              int(bool(row.feed_end_reached)), _csv_float(row.vibration_rms_m_s2), row.avc_state,
                              _utc(row.start_utc), _utc(row.end_utc),
-                             _csv_float(math.degrees(row.normality_error_rad)), row.normality_flag])
+                             _csv_float(math.degrees(row.normality_error_rad)), row.normality_flag, *row.error_names()])
     paths = [holes_path]
     if job is not None:
         job_path = directory / f'{stem}-job.json'

@@ -69,10 +69,17 @@ class SimBackend(Backend):
         if self.is_open:
             return
         self._machine = SimMachine(self.config, self.geometry)
-        self._stop.clear()
         if self.paced:
-            self._thread = threading.Thread(target=self._run, name='acme-sim', daemon=True)
-            self._thread.start()
+            self.start_pacing()
+
+    def start_pacing(self) -> None:
+        """Start the driver thread that steps the open machine at ``real_time_factor`` times the wall clock."""
+        self._require()
+        if self._thread is not None:
+            return
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, name='acme-sim', daemon=True)
+        self._thread.start()
 
     def close(self) -> None:
         """Drill off, motion stopped, stepping thread ended."""
