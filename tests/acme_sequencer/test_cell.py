@@ -100,11 +100,13 @@ def test_two_graphs_side_by_side_in_one_domain_do_not_interfere(processes, new_c
 
 
 @pytest.mark.parametrize('bad', BAD, ids=[p.name for p in BAD])
-def test_the_drill_command_refuses_every_bad_file_without_a_graph(bad):
-    command = [sys.executable, '-m', 'acme_sequencer.drill_cli', '--poses', str(bad), '--dry-run']
-    done = subprocess.run(command, capture_output=True, text=True, timeout=30)
-    assert done.returncode == 2, done.stdout + done.stderr
-    text = done.stdout + done.stderr
+def test_the_drill_command_refuses_every_bad_file_without_a_graph(bad, capsys):
+    # In this process (the console script is run as a process by the dry-run test below).
+    from acme_sequencer.drill_cli import main as drill_main
+    status = drill_main(['--poses', str(bad), '--dry-run'])
+    out = capsys.readouterr()
+    text = out.out + out.err
+    assert status == 2, text
     if bad.name == 'unreachable.txt':
         assert "hole 'B' (index 1)" in text and 'X (d3)' in text
     else:

@@ -18,7 +18,7 @@ import math
 import threading
 
 import acme_kinematics as ak
-from acme_hw_bridge.backend import JointGoal, Subsystem
+from acme_hw_bridge.backend import BackendError, JointGoal, Subsystem
 from acme_hw_bridge.control import ControlLoop
 from acme_hw_bridge.drilling import DrillExecutor
 from acme_hw_bridge.interlocks import InterlockConfig, Interlocks
@@ -212,11 +212,16 @@ class DirectPort:
                 c.backend.set_vacuum(on)
             except ValueError as exc:     # CommandRefusedError of the bridge is a ValueError
                 raise CommandRefusedError(f'vacuum refused: {exc}') from None
+            except BackendError as exc:
+                raise BridgeLostError(f'vacuum not delivered: {exc}') from None
 
     def drill_off(self):
         c = self.control
         with c.lock:
-            c.backend.set_drill(False)
+            try:
+                c.backend.set_drill(False)
+            except BackendError as exc:
+                raise BridgeLostError(f'drill off not delivered: {exc}') from None
 
 
 class _Handle:
