@@ -211,6 +211,7 @@ class RosPort:
         # Heartbeats from a thread of their own (wall clock), not an executor timer that busy callbacks
         # could delay; they end with the goal (done or cancelled).
         def beat():
+            self._heartbeat.publish(heartbeat)    # at once: the bridge counts the silence from the acceptance
             while not handle.ended.wait(_HEARTBEAT_WALL_S):
                 self._heartbeat.publish(heartbeat)
         threading.Thread(target=beat, name='drill-heartbeat', daemon=True).start()
