@@ -83,3 +83,10 @@ def test_an_unreachable_hole_fails_the_job_and_a_second_job_is_rejected_while_on
         other.destroy()
     assert commander.wait_until_complete(30.0) is TaskResult.SUCCEEDED
     assert math.isclose(commander.get_job_result().holes[0].drill_time, 1.0, abs_tol=0.3)
+
+
+def test_task_results_have_nav2_simple_commanders_numbers():
+    # nav2_simple_commander.robot_navigator.TaskResult: UNKNOWN 0, SUCCEEDED 1, CANCELED 2, FAILED 3.
+    nav2 = {'UNKNOWN': 0, 'SUCCEEDED': 1, 'CANCELED': 2, 'FAILED': 3}
+    assert {name: TaskResult[name].value for name in nav2} == nav2
+    assert {TaskResult.REJECTED.value, TaskResult.LOST.value}.isdisjoint(nav2.values())

@@ -39,12 +39,16 @@ __all__ = ['AcmeCommander', 'TaskResult']
 
 
 class TaskResult(Enum):
-    """How the last job ended (``UNKNOWN`` while it runs or before any)."""
+    """How the last job ended (``UNKNOWN`` while it runs or before any).
+
+    The first four are nav2_simple_commander's ``TaskResult`` values, so a script written for
+    ``BasicNavigator`` compares the same numbers; ``REJECTED`` and ``LOST`` are ACME's own.
+    """
 
     UNKNOWN = 0
     SUCCEEDED = 1       # every hole drilled or skipped by request
-    FAILED = 2          # finished or aborted with a hole failed, unconfirmed or not attempted
-    CANCELED = 3
+    CANCELED = 2
+    FAILED = 3          # finished or aborted with a hole failed, unconfirmed or not attempted
     REJECTED = 4        # the sequencer refused the goal (another job running, unreachable holes, ...)
     LOST = 5            # the sequencer vanished before answering
 
