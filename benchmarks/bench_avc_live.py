@@ -44,6 +44,7 @@ from acme_avc.loop import ControlLoop
 from acme_avc.realtime import die_with_parent, make_realtime, system_facts
 from acme_avc.settings import load_settings
 from acme_common.domain import isolate_ros_domain
+from acme_common.processes import start_child
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -59,7 +60,7 @@ class DemoCell:
     def _start(self):
         self.runs += 1
         self._log = open(os.path.join(self._directory, f'cell-{self.runs}.log'), 'w')
-        self._process = subprocess.Popen(
+        self._process = start_child(
             [sys.executable, '-m', 'acme_sequencer.cell', '--no-progress', '--report-dir', self._directory,
              '--log-dir', self._directory], stdout=self._log, stderr=subprocess.STDOUT, cwd=ROOT)
 
@@ -145,8 +146,8 @@ class _Never:
 
 def floor(rate_hz, run_s):
     """The machine's floor at a rate (see the module docstring): its figures (dict)."""
-    child = subprocess.Popen([sys.executable, __file__, '--floor-child', str(rate_hz), str(run_s), str(os.getpid())],
-                             stdout=subprocess.PIPE, text=True)
+    child = start_child([sys.executable, __file__, '--floor-child', str(rate_hz), str(run_s), str(os.getpid())],
+                        stdout=subprocess.PIPE, text=True)
     others = set()
     while child.poll() is None:
         others.update(other_realtime_tasks())

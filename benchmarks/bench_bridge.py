@@ -27,6 +27,7 @@ import time
 import numpy as np
 
 from acme_common.domain import isolate_ros_domain
+from acme_common.processes import start_child
 
 NAMESPACE = '/acme_bench'
 CLOCK_TICKS_S = os.sysconf('SC_CLK_TCK')
@@ -36,7 +37,7 @@ PRESS_TARGET_N = 700.0
 
 
 def start_bridge(real_time_factor, load_cell_rate_hz=80.0):
-    return subprocess.Popen(
+    return start_child(
         [sys.executable, '-m', 'acme_hw_bridge.bridge_node', '--ros-args', '-r', f'__ns:={NAMESPACE}',
          '-r', f'/clock:={NAMESPACE}/clock', '-p', 'autostart:=true',
          '-p', f'sim.real_time_factor:={real_time_factor}', '-p', 'sim.panel_contact_d1_m:=0.07',

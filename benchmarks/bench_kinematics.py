@@ -15,6 +15,7 @@ import numpy as np
 
 import acme_kinematics as ak
 from acme_common.domain import isolate_ros_domain
+from acme_common.processes import start_child
 
 BATCH_SIZE = 1_000_000
 LOOP_SIZE = 20_000
@@ -48,8 +49,8 @@ def service_round_trip_ms():
 
     isolate_ros_domain()
     namespace = f'/bench_kinematics_{os.getpid()}'
-    server = subprocess.Popen([os.path.join(os.path.dirname(sys.executable), 'acme-kinematics'),
-                               '--ros-args', '-r', f'__ns:={namespace}', '--log-level', 'warn'])
+    server = start_child([os.path.join(os.path.dirname(sys.executable), 'acme-kinematics'),
+                          '--ros-args', '-r', f'__ns:={namespace}', '--log-level', 'warn'])
     rclpy.init()
     node = rclpy.create_node('bench_client', namespace=namespace)
     executor = rclpy.executors.SingleThreadedExecutor()
@@ -78,7 +79,11 @@ def service_round_trip_ms():
         node.destroy_node()
         rclpy.shutdown()
         server.terminate()
-        server.wait(timeout=10)
+        try:
+            server.wait(timeout=10)
+        except subprocess.TimeoutExpired:     # a node that does not stop is killed, never left running
+            server.kill()
+            server.wait()
 
 
 def main():

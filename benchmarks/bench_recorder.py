@@ -1,8 +1,8 @@
 """Benchmark of the job recorder (issue 15): bytes per hole and the recorder's CPU.
 
-The whole graph (sim bridge, kinematics, state publisher, sequencer, each in its own process) drills
-``--holes`` holes of the sample grid at ``--speed`` x real time with a ``--drill-time`` s drill,
-while ``acme-record --per-job`` runs in a process of its own. Figures: the bag's size per hole
+The whole graph (sim bridge, kinematics, state publisher, avc, sequencer, each in its own process)
+drills ``--holes`` holes of the sample grid at ``--speed`` x real time with a ``--drill-time`` s drill,
+while its recorder (``acme-record --per-job``, as acme-cell starts it) runs in a process of its own. Figures: the bag's size per hole
 (MCAP, zstd chunks) and per second of sim time, messages per hole, and the recorder's CPU (its
 process's user + system time over the job's wall time, % of one core), against the bridge's.
 
@@ -12,7 +12,6 @@ Prints the figures, then one JSON line. ``python benchmarks/bench_recorder.py [-
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -39,21 +38,20 @@ def main(argv=None):
 
     import rclpy
 
-    from acme_sequencer.cell import GraphProcesses
+    from acme_sequencer.cell import GraphProcesses, wait_for_recorder
     from acme_sequencer.commander import AcmeCommander, TaskResult
     from acme_sequencer.poses import load_poses
 
     work = Path(tempfile.mkdtemp(prefix='bench-recorder-'))
     namespace = f'/bench_rec_{uuid.uuid4().hex[:6]}'
-    graph = GraphProcesses(namespace, args.speed, str(work / 'journal'), log_dir=str(work)).start()
-    recorder = subprocess.Popen([sys.executable, '-m', 'acme_recorder.record_cli', '--per-job', '-o', str(work / 'bags'),
-                                 '--journal-dir', str(work / 'journal'), '--namespace', namespace, '--use-sim-time'],
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    graph = GraphProcesses(namespace, args.speed, str(work / 'journal'), log_dir=str(work),
+                           record_dir=str(work / 'bags')).start()
+    recorder = graph.processes['recorder']
     rclpy.init()
     acme = AcmeCommander(namespace, node_name='bench_recorder')
     try:
         assert acme.wait_until_active(60.0), 'graph did not come up'
-        time.sleep(1.0)
+        assert wait_for_recorder(acme.node, namespace, 60.0), 'the recorder did not come up'
         holes = load_poses(ROOT / 'samples' / 'grid_5x10.txt')[:args.holes]
         cpu0, bridge0, wall0 = _cpu_s(recorder.pid), _cpu_s(graph.processes['bridge'].pid), time.monotonic()
         assert acme.drill_holes(holes, f'bench-{uuid.uuid4().hex[:6]}', placement_confirmed=True,
@@ -66,12 +64,10 @@ def main(argv=None):
     finally:
         acme.destroy()
         rclpy.try_shutdown()
-        recorder.send_signal(2)
-        output = recorder.communicate(timeout=20)[0]
         graph.stop()
     bags = sorted((work / 'bags').glob('*/metadata.yaml'))
     if result is not TaskResult.SUCCEEDED or not bags:
-        print(f'job {result.name}, bags {bags}; recorder said:\n{output}')
+        print(f'job {result.name}, bags {bags}; recorder said:\n{(work / "recorder.log").read_text()}')
         return 1
     import yaml
     info = yaml.safe_load(bags[-1].read_text())['rosbag2_bagfile_information']

@@ -192,10 +192,12 @@ def plan_figures(count):
 def plan_at_scale(sizes):
     """:func:`plan_figures` for each size, each in a fresh interpreter (a clean peak RSS)."""
     import subprocess
+
+    from acme_common.processes import dies_with_parent
     results = []
     for count in sizes:
         done = subprocess.run([sys.executable, __file__, '--plan-only', str(count)], capture_output=True, text=True,
-                              timeout=600, check=True)
+                              timeout=600, check=True, preexec_fn=dies_with_parent())
         results.append(json.loads(done.stdout.strip().splitlines()[-1]))
     return results
 

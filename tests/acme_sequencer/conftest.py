@@ -16,16 +16,19 @@ import uuid
 import numpy as np
 import pytest
 
+from acme_common.processes import start_child
+
 SIM_SPEED = float(os.environ.get('ACME_TEST_SIM_SPEED', '10'))
 
 
 def start_bridge(namespace, speed=SIM_SPEED, log_path=None):
     """A bridge process (sim, autostart) in ``namespace``."""
     output = open(log_path, 'ab') if log_path else subprocess.DEVNULL
-    return subprocess.Popen([sys.executable, '-m', 'acme_hw_bridge.bridge_node', '--ros-args',
-                             '-r', f'__ns:={namespace}', '-r', f'/clock:={namespace}/clock',
-                             '-p', 'autostart:=true', '-p', f'sim.real_time_factor:={speed}'],
-                            stdout=output, stderr=subprocess.STDOUT)
+    # Dies with the test process, however it ends (a pytest killed by a timeout left its bridges running).
+    return start_child([sys.executable, '-m', 'acme_hw_bridge.bridge_node', '--ros-args',
+                        '-r', f'__ns:={namespace}', '-r', f'/clock:={namespace}/clock',
+                        '-p', 'autostart:=true', '-p', f'sim.real_time_factor:={speed}'],
+                       stdout=output, stderr=subprocess.STDOUT)
 
 
 def stop_process(process):

@@ -30,6 +30,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
+from acme_common.frames import TCP_FRAME, frame_prefix
 from acme_common.graph import run_node
 from acme_common.joints import JOINT_NAMES, TILT_A, TILT_B
 from acme_msgs.msg import AvcTelemetry, ToolState
@@ -64,6 +65,7 @@ class AvcNode(Node):
         self._enabled = False
         self._last_trip = ''
         self._telemetry_pub = self.create_publisher(AvcTelemetry, 'avc/telemetry', 10)
+        self._telemetry_frame = frame_prefix(self) + TCP_FRAME    # the accelerometer sits on the nose
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(ToolState, 'tool_state', self._tool_state_callback, 10)
         self._gravity_sent = math.nan
@@ -170,7 +172,7 @@ class AvcNode(Node):
         snap = self._loop.snapshot()
         msg = AvcTelemetry()
         msg.header.stamp = self.get_clock().now().to_msg()
-        msg.header.frame_id = 'acme_nose'
+        msg.header.frame_id = self._telemetry_frame
         msg.engaged = bool(snap.engaged)
         msg.controller = snap.controller
         msg.accel_rms = float(snap.accel_rms_m_s2)

@@ -35,10 +35,11 @@ import signal
 import struct
 import sys
 
+from acme_common.processes import set_parent_death_signal
+
 __all__ = ['RealtimeReport', 'make_realtime', 'default_cpu', 'die_with_parent', 'system_facts']
 
 _MCL_CURRENT, _MCL_FUTURE = 1, 2
-_PR_SET_PDEATHSIG = 1
 _PM_QOS_DEVICE = '/dev/cpu_dma_latency'
 _pm_qos_requests = []  # open files hold their request for the life of the process
 
@@ -98,12 +99,11 @@ def die_with_parent(parent_pid):
     core. Hence the request first thing, then the check that the parent is still the one that
     started us. Returns None where the request is refused (not Linux), after warning on stderr.
     """
-    libc = ctypes.CDLL(None, use_errno=True)
-    if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0) != 0:
-        print(f'PR_SET_PDEATHSIG failed ({os.strerror(ctypes.get_errno())}): the loop may outlive its node',
-              file=sys.stderr)
+    try:
+        return set_parent_death_signal(signal.SIGTERM, parent_pid)
+    except OSError as error:
+        print(f'{error}: the loop may outlive its node', file=sys.stderr)
         return None
-    return os.getppid() == parent_pid
 
 
 def hold_wake_latency(latency_us):

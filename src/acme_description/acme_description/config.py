@@ -49,11 +49,13 @@ class DescriptionSettings:
 
 
 def _node_section(path, node):
+    """The node's parameters in a params file: its ``/**`` section, then its own section over it."""
     document = yaml.safe_load(path.read_text()) or {}
-    for key, section in document.items():
-        if key.split('/')[-1] == node:
-            return (section or {}).get('ros__parameters', {}) or {}
-    raise ValueError(f'{path}: no section for the {node!r} node')
+    sections = [(key, (section or {}).get('ros__parameters', {}) or {}) for key, section in document.items()]
+    own = [values for key, values in sections if key.split('/')[-1] == node]
+    if not own:
+        raise ValueError(f'{path}: no section for the {node!r} node')
+    return {**{k: v for key, values in sections if key == '/**' for k, v in values.items()}, **own[0]}
 
 
 def load_kinematic_model(path=None):

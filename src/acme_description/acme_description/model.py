@@ -21,6 +21,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 import acme_kinematics as ak
+from acme_common.frames import BASE_FRAME, MOUNT_FRAME, TCP_FRAME
 
 __all__ = ['URDF_JOINT_NAMES', 'LINK_NAMES', 'TCP_LINK', 'MOUNT_LINK', 'BASE_LINK', 'JointSpec', 'Mount',
            'chain_joints', 'axis_coordinates', 'motor_coordinates', 'joint_transform', 'link_poses',
@@ -29,9 +30,9 @@ __all__ = ['URDF_JOINT_NAMES', 'LINK_NAMES', 'TCP_LINK', 'MOUNT_LINK', 'BASE_LIN
 #: URDF joint names in chain order, the names of ``joint_states``: Z (d1), Y (d2), X (d3), tilt B, tilt A.
 URDF_JOINT_NAMES = ('acme_z', 'acme_y', 'acme_x', 'acme_tilt_b', 'acme_tilt_a')
 #: Link frames {0}..{5}.
-LINK_NAMES = ('acme_base', 'acme_z_link', 'acme_y_carriage', 'acme_x_carriage', 'acme_tilt_b_link',
+LINK_NAMES = (BASE_FRAME, 'acme_z_link', 'acme_y_carriage', 'acme_x_carriage', 'acme_tilt_b_link',
               'acme_tilt_a_link')
-BASE_LINK, TCP_LINK, MOUNT_LINK = 'acme_base', 'acme_tcp', 'acme_mount'
+BASE_LINK, TCP_LINK, MOUNT_LINK = BASE_FRAME, TCP_FRAME, MOUNT_FRAME
 _JOINT_TYPES = ('prismatic', 'prismatic', 'prismatic', 'revolute', 'revolute')
 #: Table 4-2 body carried by each moving link (as in acme_avc.structure.bodies).
 _LINK_BODIES = dict(zip(LINK_NAMES[1:], ('frame', 'y_carriage', 'x_carriage', 'b_rotation', 'a_rotation')))

@@ -29,6 +29,7 @@ from tf2_msgs.msg import TFMessage
 
 import acme_kinematics as ak
 from acme_common.conversions import quaternion_from_matrix
+from acme_common.frames import frame_prefix
 from acme_common.graph import run_node
 
 from .config import DescriptionSettings, load_kinematic_model
@@ -62,7 +63,7 @@ class StatePublisher(Node):
         values = {
             'mount_xyz_m': self.declare_parameter('mount_xyz_m', list(defaults.mount.xyz)).value,
             'mount_rpy_rad': self.declare_parameter('mount_rpy_rad', list(defaults.mount.rpy)).value,
-            'frame_prefix': self.declare_parameter('frame_prefix', defaults.frame_prefix).value,
+            'frame_prefix': frame_prefix(self),      # the /** key every node that names a frame reads
             'publish_rate_hz': self.declare_parameter('publish_rate_hz', defaults.publish_rate_hz).value,
         }
         settings = DescriptionSettings.from_mapping(values, 'state_publisher parameters')

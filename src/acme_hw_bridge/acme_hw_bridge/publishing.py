@@ -3,7 +3,9 @@
 Created at *configure* and destroyed at *cleanup* (:class:`StatePublishers`): ``joint_states``
 (URDF joint names, axis coordinates), ``motor_states`` (the motors as measured) and ``tcp_pose`` at ``joint_state_rate_hz`` of backend time (missed slots caught up, never a
 sample twice), one ``clamp_force`` per load-cell sample (plus ``stale`` ones at the status rate
-while none arrives), ``vacuum`` and ``tool_state`` at ``status_rate_hz``, ``/diagnostics`` every
+while none arrives) and the same sample as ``clamp_wrench`` (geometry_msgs/WrenchStamped in the
+TCP frame, as force_torque_sensor_broadcaster publishes a F/T sensor: the panel's reaction on the
+nose along +z, the tool axis pointing from the panel to ACME), ``vacuum`` and ``tool_state`` at ``status_rate_hz``, ``/diagnostics`` every
 ``diagnostics_period_s``, ``machine_state`` (latched) on every change and every
 ``machine_state_period_s`` and, sim backend only, ``/clock`` at ``clock_rate_hz`` of wall time.
 """
@@ -15,7 +17,7 @@ from collections import deque
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, Wrench, WrenchStamped
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
@@ -23,6 +25,7 @@ from sensor_msgs.msg import JointState
 import acme_kinematics as ak
 from acme_description.joint_states import axis_joint_state
 from acme_common.conversions import joint_vector_to_state, matrix_to_pose
+from acme_common.frames import BASE_FRAME, TCP_FRAME, frame_prefix
 from acme_common.joints import JOINT_NAMES
 from acme_msgs.msg import ClampForce, ToolState, VacuumState
 from acme_msgs.msg import MachineState as MachineStateMsg
@@ -55,13 +58,16 @@ class StatePublishers:
         self._motor_pub = node.create_publisher(JointState, 'motor_states', 10)
         self._tcp_pub = node.create_publisher(PoseStamped, 'tcp_pose', 10)
         self._force_pub = node.create_publisher(ClampForce, 'clamp_force', 50)
+        self._wrench_pub = node.create_publisher(WrenchStamped, 'clamp_wrench', 50)
+        prefix = frame_prefix(node)
+        self._base_frame, self._tcp_frame = prefix + BASE_FRAME, prefix + TCP_FRAME
         self._vacuum_pub = node.create_publisher(VacuumState, 'vacuum', 10)
         self._tool_pub = node.create_publisher(ToolState, 'tool_state', 10)
         self._diag_pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
         self._machine_pub = node.create_publisher(MachineStateMsg, 'machine_state', latched)
-        self._publishers = [self._js_pub, self._motor_pub, self._tcp_pub, self._force_pub, self._vacuum_pub,
+        self._publishers = [self._js_pub, self._motor_pub, self._tcp_pub, self._force_pub, self._wrench_pub, self._vacuum_pub,
                             self._tool_pub, self._diag_pub, self._machine_pub]
         self._clock_pub = None
         self.time_factor = 1.0
@@ -113,6 +119,9 @@ class StatePublishers:
                 threshold=il.config.clamp_force_threshold_n,
                 above_threshold=il.clamp_above_threshold(state) and sample.force_n >= il.config.clamp_force_threshold_n,
                 sample_rate=sample.sample_rate_hz, stale=False))
+            wrench = WrenchStamped(header=to_header(sample.stamp_s), wrench=Wrench())
+            wrench.header.frame_id, wrench.wrench.force.z = self._tcp_frame, float(sample.force_n)
+            self._wrench_pub.publish(wrench)
             self.publish_stamps['clamp_force'].append(sample.stamp_s)
         if now >= self._next_status_s:
             self._next_status_s = max(self._next_status_s + 1.0 / s.status_rate_hz, now - 0.5 / s.status_rate_hz)
@@ -134,7 +143,7 @@ class StatePublishers:
         if joints.position != self._tcp_cache[0]:    # at rest the pose need not be computed again
             self._tcp_cache = (joints.position, matrix_to_pose(ak.fpk(np.asarray(joints.position), self._settings.geometry)))
         pose = PoseStamped(pose=self._tcp_cache[1])
-        pose.header.stamp, pose.header.frame_id = stamp, 'acme_base'
+        pose.header.stamp, pose.header.frame_id = stamp, self._base_frame
         self._tcp_pub.publish(pose)
         self.publish_stamps['joint_states'].append(joints.stamp_s)
 

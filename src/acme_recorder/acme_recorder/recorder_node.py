@@ -1,8 +1,10 @@
 """The recorder node: the graph's topics into rosbag2/MCAP directories, one per job or on demand.
 
-Recorded (relative names in the graph's namespace): ``joint_states``, ``motor_states``,
-``clamp_force``, ``vacuum``, ``tool_state``, ``tcp_pose``, ``cell_handshake``, ``avc/telemetry``,
-the ``drill_sequence`` action's feedback and status, ``/diagnostics``, ``/tf``, ``/tf_static``, and
+Recorded (relative names in the graph's namespace): ``robot_description`` (the URDF, so Foxglove
+shows the robot), ``joint_states``, ``motor_states``, ``clamp_force``, ``clamp_wrench``, ``vacuum``,
+``tool_state``, ``tcp_pose``, ``machine_state``, ``cell_handshake``, ``avc/telemetry``, the
+``drill_sequence`` action's feedback and status, ``/diagnostics``, ``/rosout`` (the nodes' log),
+``/tf``, ``/tf_static``, and
 the job's journal records (each appended line of ``<journal_dir>/<job_id>.jsonl`` as a
 ``std_msgs/String`` on ``<ns>/journal``). Messages are kept as the CDR bytes received (raw
 subscriptions), stamped with the node's clock (sim time under ``use_sim_time``).
@@ -30,17 +32,21 @@ __all__ = ['Recorder', 'RECORDED_TOPICS', 'message_class', 'JOURNAL_TOPIC', 'jou
 
 #: (relative or absolute topic, type, latched)
 RECORDED_TOPICS = (
+    ('robot_description', 'std_msgs/msg/String', True),
     ('joint_states', 'sensor_msgs/msg/JointState', False),
     ('motor_states', 'sensor_msgs/msg/JointState', False),
     ('clamp_force', 'acme_msgs/msg/ClampForce', False),
+    ('clamp_wrench', 'geometry_msgs/msg/WrenchStamped', False),
     ('vacuum', 'acme_msgs/msg/VacuumState', False),
     ('tool_state', 'acme_msgs/msg/ToolState', False),
     ('tcp_pose', 'geometry_msgs/msg/PoseStamped', False),
+    ('machine_state', 'acme_msgs/msg/MachineState', True),
     ('cell_handshake', 'acme_msgs/msg/CellHandshake', True),
     ('avc/telemetry', 'acme_msgs/msg/AvcTelemetry', False),
     ('drill_sequence/_action/feedback', 'acme_msgs/action/DrillSequence_FeedbackMessage', False),
     ('drill_sequence/_action/status', 'action_msgs/msg/GoalStatusArray', True),
     ('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', False),
+    ('/rosout', 'rcl_interfaces/msg/Log', False),
     ('/tf', 'tf2_msgs/msg/TFMessage', False),
     ('/tf_static', 'tf2_msgs/msg/TFMessage', True),
 )
@@ -190,9 +196,8 @@ class Recorder(Node):
                 self._close_timer.cancel()
                 self._close_timer = None
             if self._job is not None:
-                self._poll_journal()
+                self._close_job(self._job['goal'])     # named after its job, as when it ends on its own
             self._close()
-            self._job = None
         return list(self.bags)
 
 

@@ -35,15 +35,16 @@ from pathlib import Path
 
 import acme_kinematics as ak
 from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
+from acme_common.processes import start_child
 
-__all__ = ['main', 'GraphProcesses', 'CellSimulator', 'NodeDiedError', 'CELL_EXIT_CODES']
+__all__ = ['main', 'GraphProcesses', 'CellSimulator', 'NodeDiedError', 'CELL_EXIT_CODES', 'wait_for_recorder']
 
 EXIT_NODE_DIED, EXIT_INTERRUPTED, EXIT_TERMINATED = 4, 130, 143
 CELL_EXIT_CODES = {
     0: 'every hole drilled',
     1: 'a hole failed or the job stopped',
-    2: 'bad input (poses file)',
-    3: 'the sequencer did not come up, or the goal was rejected',
+    2: 'bad input (poses or placement file)',
+    3: 'the sequencer, the avc node or the recorder did not come up, or the goal was rejected',
     EXIT_NODE_DIED: 'a node of the graph died (named, with its log); the others were stopped',
     EXIT_INTERRUPTED: 'interrupted (Ctrl-C): the job was cancelled safely, the graph stopped',
     EXIT_TERMINATED: 'terminated (SIGTERM): the graph stopped, the bridge ending with the drill off and Z retracted',
@@ -51,12 +52,17 @@ CELL_EXIT_CODES = {
 }
 #: What ``acme-cell`` starts, in start order (it stops them in the reverse order).
 GRAPH_NODES = (
-    # kinematics.yaml's /** section (kinematic_model) reaches every node that computes kinematics.
-    ('bridge', 'acme_hw_bridge.bridge_node', ('bridge.yaml', 'kinematics.yaml')),
+    # kinematics.yaml's /** section (kinematic_model) reaches every node that computes kinematics,
+    # description.yaml's (frame_prefix) every node that names a frame.
+    ('bridge', 'acme_hw_bridge.bridge_node', ('bridge.yaml', 'kinematics.yaml', 'description.yaml')),
     ('kinematics', 'acme_kinematics.kinematics_node', ('kinematics.yaml',)),
     ('state_publisher', 'acme_description.state_publisher', ('description.yaml', 'kinematics.yaml')),
+    ('avc', 'acme_avc.avc_node', ('avc.yaml', 'description.yaml')),
     ('sequencer', 'acme_sequencer.sequencer_node', ('sequencer.yaml', 'kinematics.yaml')),
 )
+#: The recorder (``acme-record --per-job``): one rosbag2/MCAP recording per job, started first and
+#: stopped last, so that it holds the whole job and the bridge's final safe stop.
+RECORDER = ('recorder', 'acme_recorder.record_cli')
 
 
 class NodeDiedError(RuntimeError):
@@ -82,7 +88,9 @@ def _config(name):
 
 
 class GraphProcesses:
-    """The bridge, kinematics, state publisher and sequencer nodes of one ACME graph, each in its own process.
+    """The bridge, kinematics, state publisher, AVC and sequencer nodes of one ACME graph (and its
+    recorder), each in its own process, each ending with this process however it ends (SIGTERM from
+    the kernel when it dies: :mod:`acme_common.processes`).
 
     Parameters
     ----------
@@ -97,10 +105,12 @@ class GraphProcesses:
         Environment of the children (e.g. ROS_DOMAIN_ID).
     log_dir : str, optional
         Where the nodes' output goes (default: inherited stdout/stderr).
+    record_dir : str, optional
+        Where the recorder writes one recording per job (None: no recorder).
     """
 
     def __init__(self, namespace='/acme', speed=1.0, journal_dir=None, extra_sequencer_params=None,
-                 extra_bridge_params=None, env=None, log_dir=None, kinematic_model=None):
+                 extra_bridge_params=None, env=None, log_dir=None, kinematic_model=None, record_dir=None):
         self.namespace = '/' + namespace.strip('/')
         self.speed = speed
         self.journal_dir = journal_dir
@@ -108,6 +118,7 @@ class GraphProcesses:
         self.extra_bridge_params = dict(extra_bridge_params or {})
         self.env = dict(os.environ if env is None else env)
         self.log_dir = log_dir
+        self.record_dir = record_dir
         # One switch for the whole graph; None keeps config/kinematics.yaml's.
         self.common_params = {ak.MODEL_PARAMETER: kinematic_model} if kinematic_model else {}
         self.processes = {}
@@ -115,14 +126,22 @@ class GraphProcesses:
         self._watch_stop = threading.Event()
 
     def start(self):
-        """Start every node (the sequencer may be restarted alone with :meth:`start_sequencer`)."""
-        bridge_params = {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)),
-                         **self.extra_bridge_params}
+        """Start the recorder, then every node (the sequencer may be restarted alone with :meth:`start_sequencer`)."""
+        if self.record_dir:
+            self._start(RECORDER[0], [sys.executable, '-m', RECORDER[1], '--per-job', '-o', str(self.record_dir),
+                                      '--namespace', self.namespace, '--use-sim-time']
+                        + (['--journal-dir', str(self.journal_dir)] if self.journal_dir else []))
+        params = {'bridge': {'autostart': 'true', 'sim.real_time_factor': repr(float(self.speed)),
+                             **self.extra_bridge_params},
+                  # Engaged while the drill runs. The damper's structure steps at real time: at the bridge's
+                  # speed-up (35 000 steps a second at x7) its loop thread would hold the interpreter and starve
+                  # the node's telemetry and its tool_state subscription.
+                  'avc': {'mode': 'sim', 'sim_real_time_factor': '1.0', 'engage_on_drill': 'true'}}
         for name, module, config_names in GRAPH_NODES:
             if name == 'sequencer':
                 self.start_sequencer()
             else:
-                self._spawn(name, module, config_names, bridge_params if name == 'bridge' else {})
+                self._spawn(name, module, config_names, params.get(name, {}))
         return self
 
     def start_sequencer(self):
@@ -137,7 +156,7 @@ class GraphProcesses:
         log_path = self.log_path('hmi') or Path(tempfile.mkdtemp(prefix='acme-hmi-')) / 'hmi.log'
         start = log_path.stat().st_size if log_path.exists() else 0
         with open(log_path, 'ab') as output:
-            process = subprocess.Popen(
+            process = start_child(
                 [sys.executable, '-m', 'acme_hmi.hmi_node', '--namespace', self.namespace, *panel_args], env=self.env,
                 stdout=output, stderr=subprocess.STDOUT, start_new_session=True)
         with self._lock:
@@ -207,11 +226,14 @@ class GraphProcesses:
             args += ['-p', f'{key}:={value}']
         if name != 'bridge':
             args += ['-p', 'use_sim_time:=true']
+        self._start(name, args)
+
+    def _start(self, name, args):
         log_path = self.log_path(name)
         output = open(log_path, 'ab') if log_path else None
         # A session of its own: a Ctrl-C at the terminal reaches acme-cell only, which stops the nodes in order.
-        process = subprocess.Popen(args, env=self.env, stdout=output, stderr=subprocess.STDOUT if output else None,
-                                   start_new_session=True)
+        process = start_child(args, env=self.env, stdout=output, stderr=subprocess.STDOUT if output else None,
+                              start_new_session=True)
         if output:
             output.close()
         with self._lock:
@@ -271,7 +293,11 @@ def _parse_args(argv):
     parser.add_argument('--namespace', default='/acme', help='graph namespace (default /acme)')
     parser.add_argument('--domain', type=int, help='ROS_DOMAIN_ID for the whole graph (default: inherited)')
     parser.add_argument('--speed', type=float, default=7.0, help='sim real-time factor (default 7: about a minute)')
-    parser.add_argument('--poses', type=Path, help='poses file (default: the shipped 5 x 10 sample grid)')
+    parser.add_argument('--poses', type=Path, help='poses file (default: the shipped 5 x 10 sample grid); with '
+                        '--placement a CAD hole list (CSV of points and normals in the part frame)')
+    parser.add_argument('--placement', type=Path, help="the CAD part's placement on ACME (YAML, as acme-drill "
+                        "--placement): the sim's panel is then built from the hole list's points and normals, the "
+                        'holes a model cannot reach are skipped')
     parser.add_argument('--panel', choices=sorted(CURVED_PANELS) + ['plane'], default='plane',
                         help='the sim\'s panel: plane (the 5 x 10 grid), cylinder (a fuselage barrel of 1 m radius, '
                              'samples/barrel_panel.csv) or saddle (doubly curved, samples/saddle_panel.csv), the '
@@ -282,6 +308,8 @@ def _parse_args(argv):
     parser.add_argument('--journal-dir', help='journal directory (default: a fresh temporary one)')
     parser.add_argument('--report-dir', type=Path, default=Path('runs'), help='run report directory (default runs/)')
     parser.add_argument('--log-dir', help='node output to files here (default: a temporary directory)')
+    parser.add_argument('--no-record', action='store_true', help='no job recordings (default: one rosbag2/MCAP '
+                        'recording per job in <report dir>/recordings, acme-record --per-job)')
     parser.add_argument('--no-progress', action='store_true')
     parser.add_argument('--hmi', action='store_true', help='start the operator panel and print its URL; jobs come '
                         'from the panel until Ctrl-C (no automatic job)')
@@ -322,8 +350,19 @@ def main(argv=None):
     configured = MachineLimits.from_config()
     geometry = ak.Geometry(model=args.kinematic_model) if args.kinematic_model else configured.geometry
     bridge_params, request = {}, JobRequest()
+    log_dir = args.log_dir or tempfile.mkdtemp(prefix='acme-cell-logs-')
+    Path(log_dir).mkdir(parents=True, exist_ok=True)
     try:
-        if args.panel == 'plane':
+        if args.placement is not None:
+            if args.poses is None or args.panel != 'plane':
+                print('acme-cell: --placement needs --poses (the CAD hole list) and no --panel', file=sys.stderr)
+                return 2
+            poses_path = args.poses
+            holes = load_cad_holes(poses_path, load_placement(args.placement), geometry, configured.joints)
+            bridge_params = _cad_panel(holes, Path(log_dir) / 'cad_panel.csv', geometry)
+            holes = holes[:args.holes]
+            request = JobRequest(skip_unreachable=True)   # the report names what this model cannot reach
+        elif args.panel == 'plane':
             poses_path = args.poses or _sample('grid_5x10.txt')
             holes = load_poses(poses_path)[:args.holes]
         else:
@@ -336,9 +375,9 @@ def main(argv=None):
         print(f'acme-cell: {error}', file=sys.stderr)
         return 2
     journal_dir = args.journal_dir or tempfile.mkdtemp(prefix='acme-journal-')
-    log_dir = args.log_dir or tempfile.mkdtemp(prefix='acme-cell-logs-')
+    record_dir = None if args.no_record else args.report_dir / 'recordings'
     graph = GraphProcesses(args.namespace, args.speed, journal_dir, extra_bridge_params=bridge_params,
-                           log_dir=log_dir, kinematic_model=args.kinematic_model)
+                           log_dir=log_dir, kinematic_model=args.kinematic_model, record_dir=record_dir)
     died = []
 
     def on_node_death(error):
@@ -351,8 +390,10 @@ def main(argv=None):
     signal.signal(signal.SIGUSR1, raise_in_main)
     signal.signal(signal.SIGTERM, raise_in_main)
     try:
-        print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics and sequencer in {graph.namespace} '
-              f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in {log_dir}', flush=True)
+        print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics, state publisher, avc (sim) and '
+              f'sequencer in {graph.namespace} (ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in '
+              f'{log_dir}; ' + (f'one recording per job in {record_dir}' if record_dir else 'no recording'),
+              flush=True)
         graph.start()
         graph.watch(on_node_death)
         if args.hmi:
@@ -389,6 +430,12 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
         if not client.wait_for_sequencer(30.0):
             print(f'acme-cell: the sequencer did not come up; see {log_dir}', file=sys.stderr)
             return 3
+        if not _wait_for_avc(client.node, 60.0):
+            print(f'acme-cell: the avc node did not come up; see {log_dir}', file=sys.stderr)
+            return 3
+        if graph.record_dir and not wait_for_recorder(client.node, graph.namespace, 30.0):
+            print(f'acme-cell: the recorder did not come up; see {log_dir}', file=sys.stderr)
+            return 3
         print(f'acme-cell: drilling {len(holes)} holes of {poses_path} on a {args.panel} panel, kinematic model '
               f'{geometry.model}', flush=True)
         started = time.monotonic()
@@ -405,6 +452,44 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
     finally:
         client.close()
         rclpy.try_shutdown()
+
+
+def _wait_for_avc(node, timeout_s):
+    """True once the AVC node publishes its telemetry (its loop built: seconds of start on a busy machine)."""
+    from acme_msgs.msg import AvcTelemetry
+
+    heard = threading.Event()
+    subscription = node.create_subscription(AvcTelemetry, 'avc/telemetry', lambda _: heard.set(), 10)
+    try:
+        return heard.wait(timeout_s)
+    finally:
+        node.destroy_subscription(subscription)
+
+
+def wait_for_recorder(node, namespace, timeout_s):
+    """True once the recorder hears the sequencer's action status (so a job's recording opens with the job)."""
+    status = f'{namespace}/drill_sequence/_action/status'
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if any(i.node_name == RECORDER[0] and i.node_namespace == namespace
+               for i in node.get_subscriptions_info_by_topic(status)):
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def _cad_panel(holes, grid_path, geometry):
+    """The sim bridge's panel through the CAD holes' points, tangent to their normals (a ``grid`` panel)."""
+    from acme_hw_bridge.sim.config import SimConfig
+    from acme_hw_bridge.sim.panel import write_point_normal_grid
+
+    # The panel frame is {0} itself; its height origin where the plant puts the apex (nose contact at d1).
+    contact_d1_m = SimConfig().panel_contact_d1_m
+    write_point_normal_grid(grid_path, [h.position_m for h in holes], [h.normal for h in holes], (0.0, 0.0),
+                            contact_d1_m + float(geometry.tcp_offset_m[2]),
+                            comment='the CAD hole list of acme-cell --placement, in the sim panel frame')
+    return {'sim.panel_shape': 'grid', 'sim.panel_grid_file': str(grid_path), 'sim.panel_apex_xy_m': '[0.0, 0.0]',
+            'sim.panel_yaw_rad': 0.0, 'sim.panel_contact_d1_m': contact_d1_m}
 
 
 def _serve_panel(graph, report_dir):

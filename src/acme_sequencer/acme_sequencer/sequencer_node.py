@@ -124,7 +124,9 @@ class _PlantView:
             return {'mean_clamp_force_n': self.force_sum / self.force_count if self.force_count else math.nan,
                     'feed_end_reached': self.feed_end,
                     'vibration_rms_m_s2': math.sqrt(self.avc_square_sum / self.avc_count) if self.avc_count else math.nan,
-                    'avc_state': ', '.join(sorted(self.avc_states))}
+                    # 'off' before the AVC's engagement caught up with the drill is latency, not a state of the hole.
+                    'avc_state': ', '.join(sorted(self.avc_states - {'off'} if 'engaged' in self.avc_states
+                                                  else self.avc_states))}
 
 
 class SequencerNode(Node):

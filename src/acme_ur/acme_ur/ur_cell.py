@@ -1,8 +1,10 @@
 """`acme-ur-cell`: ACME on a Universal Robots cobot drilling two panels, launch-free, in simulation.
 
-Starts the ACME graph (sim bridge, kinematics, state publisher, sequencer, as ``acme-cell``) and a
+Starts the ACME graph (sim bridge, kinematics, state publisher, avc, sequencer and the recorder, as
+``acme-cell``: one recording per panel's job in ``runs/recordings`` unless ``--no-record``) and a
 mock UR (``acme-ur-mock``: ur_robot_driver's dashboard and I/O interfaces), then runs the cell
-program below against them, through the same interfaces a real UR driver offers:
+program below against them, through the same interfaces a real UR driver offers. Every process it
+starts ends with it, however it ends (a parent-death signal, :mod:`acme_common.processes`).
 
     for each panel:
         UR   load_program place_acme.urp, play, wait until robot_program_running is false
@@ -27,7 +29,7 @@ from acme_common.cli import exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['main', 'UrClient', 'run_cell']
 EXIT_CODES = {0: 'both panels drilled', 1: 'a panel failed (fault or hole)', 2: 'bad input',
-              3: 'the graph or the UR did not come up'}
+              3: 'the graph (its recorder included) or the UR did not come up'}
 
 GRIPPER_PIN = 16            # ur_msgs/SetIO PIN_TOOL_DOUT0
 
@@ -166,6 +168,9 @@ def _parse_args(argv):
     parser.add_argument('--fault-on-second', action='store_true', help='seal loss on the second panel mid-hole')
     parser.add_argument('--journal-dir', help='journal directory (default: a fresh temporary one)')
     parser.add_argument('--log-dir', help='node output (default: a temporary directory)')
+    parser.add_argument('--record-dir', type=Path, default=Path('runs/recordings'),
+                        help='one rosbag2/MCAP recording per job here (default runs/recordings)')
+    parser.add_argument('--no-record', action='store_true', help='no job recordings')
     return parser.parse_args(argv)
 
 
@@ -179,7 +184,8 @@ def main(argv=None):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    from acme_sequencer.cell import GraphProcesses, _sample
+    from acme_common.processes import start_child
+    from acme_sequencer.cell import GraphProcesses, _sample, wait_for_recorder
     from acme_sequencer.commander import AcmeCommander, TaskResult
     from acme_sequencer.poses import PosesFileError, load_poses
 
@@ -195,9 +201,9 @@ def main(argv=None):
     log_dir = args.log_dir or tempfile.mkdtemp(prefix='acme-ur-cell-logs-')
     graph = GraphProcesses(args.namespace, args.speed, args.journal_dir or tempfile.mkdtemp(prefix='acme-journal-'),
                            extra_sequencer_params={'drill_time_s': args.drill_time} if args.drill_time else None,
-                           log_dir=log_dir).start()
-    ur_process = subprocess.Popen([sys.executable, '-m', 'acme_ur.ur_mock', '--speed', repr(args.speed)],
-                                  stdout=open(Path(log_dir) / 'ur_mock.log', 'ab'), stderr=subprocess.STDOUT)
+                           log_dir=log_dir, record_dir=None if args.no_record else args.record_dir).start()
+    ur_process = start_child([sys.executable, '-m', 'acme_ur.ur_mock', '--speed', repr(args.speed)],
+                             stdout=open(Path(log_dir) / 'ur_mock.log', 'ab'), stderr=subprocess.STDOUT)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     acme = AcmeCommander(graph.namespace, node_name='ur_cell')
     ur = UrClient(acme.node)
@@ -208,7 +214,8 @@ def main(argv=None):
             fault_sent.set()
             threading.Thread(target=_inject_seal_loss, args=(acme.node,), daemon=True).start()
     try:
-        if not (acme.wait_until_active(30.0) and ur.wait_until_ready(30.0)):
+        if not (acme.wait_until_active(30.0) and ur.wait_until_ready(30.0)
+                and (graph.record_dir is None or wait_for_recorder(acme.node, graph.namespace, 30.0))):
             print(f'acme-ur-cell: the graph or the UR did not come up; see {log_dir}', file=sys.stderr)
             return 3
         print(f'acme-ur-cell: two panels of {args.holes} holes, sim x{args.speed:g}; node logs in {log_dir}')

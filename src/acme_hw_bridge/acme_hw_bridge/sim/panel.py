@@ -10,7 +10,8 @@ normal pointing up towards it), written in the panel's own frame: origin at the 
 ``sphere``    h = sqrt(R^2 - u^2 - v^2) - R
 ``saddle``    h = -u^2 / (2 R) + v^2 / (2 R2): convex along u, concave along v (normals lean both ways)
 ``grid``      points with normals (a CSV in the panel frame, metres): each point's tangent plane
-              holds around it (the nearest point in x-y is used)
+              holds around it (the nearest point in x-y is used); :func:`write_point_normal_grid`
+              makes one from points and normals in {0}, e.g. a CAD hole list placed on ACME
 
 Contact (:func:`nose_contact`): the nose is a flat disc of radius ``nose_radius_m`` (thesis 3.3:
 30 mm diameter) at the TCP, perpendicular to the tool axis. Pressed at a tilt error e against the
@@ -30,7 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ['PANEL_SHAPES', 'PanelSurface', 'Contact', 'nose_contact', 'load_point_normal_grid']
+__all__ = ['PANEL_SHAPES', 'PanelSurface', 'Contact', 'nose_contact', 'load_point_normal_grid',
+           'write_point_normal_grid']
 
 PANEL_SHAPES = ('plane', 'cylinder', 'sphere', 'saddle', 'grid')
 _GRID_COLUMNS = ('x_m', 'y_m', 'z_m', 'nx', 'ny', 'nz')
@@ -72,6 +74,30 @@ def load_point_normal_grid(path):
     if not points:
         raise ValueError(f'{path}: no grid points')
     return np.array(points), np.array(normals)
+
+
+def write_point_normal_grid(path, points_m, normals, apex_xy_m, apex_z_m, yaw_rad=0.0, comment=''):
+    """Write the ``grid`` panel through ``points_m`` (N, 3) with unit ``normals`` (N, 3), both in {0}.
+
+    The file holds them in the panel frame of a panel placed at ``apex_xy_m``, ``apex_z_m``,
+    ``yaw_rad`` (the ``panel_*`` settings it is to be used with), so that the sim's surface passes
+    through each point, tangent to its plane there; :func:`load_point_normal_grid` reads it back.
+    Raises ValueError for a normal that does not point up towards ACME (the sim's panel lies below).
+    """
+    points, normals = np.atleast_2d(np.asarray(points_m, float)), np.atleast_2d(np.asarray(normals, float))
+    if points.shape != normals.shape or points.shape[1:] != (3,) or not len(points):
+        raise ValueError(f'points and normals of shape (N, 3) expected, got {points.shape} and {normals.shape}')
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    to_panel = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    local = (points - (apex_xy_m[0], apex_xy_m[1], apex_z_m)) @ to_panel.T
+    local_normals = normals @ to_panel.T
+    for index, normal in enumerate(local_normals):
+        if not normal[2] > 0.0:
+            raise ValueError(f'point {index}: a normal pointing up towards ACME (nz > 0) expected, got {tuple(normal)}')
+    lines = [f'# {line}' for line in comment.splitlines()] + [','.join(_GRID_COLUMNS)]
+    lines += [','.join(repr(float(v)) for v in (*p, *n)) for p, n in zip(local, local_normals)]
+    with open(path, 'w') as handle:
+        handle.write('\n'.join(lines) + '\n')
 
 
 @dataclass(frozen=True)
