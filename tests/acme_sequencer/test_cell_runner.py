@@ -1,4 +1,4 @@
-"""`acme-cell` as a graph runner: SIGINT and SIGTERM leave no child behind, a dying child stops the graph."""
+"""`acme-cell` as a graph runner: SIGINT, SIGTERM and SIGKILL leave no child behind, a dying child stops the graph."""
 import os
 import signal
 import subprocess
@@ -10,10 +10,12 @@ from pathlib import Path
 import pytest
 
 from acme_sequencer.cell import GRAPH_NODES
+from tests.acme_common.test_processes import gone, wait_gone
 
 
 def _children_of_graph(namespace):
-    """PIDs of the processes whose command line names the graph's namespace (the nodes acme-cell started)."""
+    """PIDs of the processes whose command line names the graph's namespace (the nodes and the recorder
+    acme-cell started)."""
     pids = []
     for entry in Path('/proc').iterdir():
         if not entry.name.isdigit():
@@ -22,9 +24,15 @@ def _children_of_graph(namespace):
             cmdline = (entry / 'cmdline').read_bytes().split(b'\0')
         except OSError:
             continue
-        if f'__ns:={namespace}'.encode() in cmdline:
+        if f'__ns:={namespace}'.encode() in cmdline or namespace.encode() in cmdline:
             pids.append(int(entry.name))
     return pids
+
+
+def _children(pid):
+    """PIDs of the processes ``pid`` started (and has not reaped)."""
+    return [int(child) for task in Path(f'/proc/{pid}/task').iterdir()
+            for child in (task / 'children').read_text().split()]
 
 
 def _node_pid(namespace, module):
@@ -69,7 +77,8 @@ def test_a_signal_stops_every_child(tmp_path, signum, status):
     process, namespace = _start_cell(tmp_path, holes=20)
     try:
         lines = _read_until(process, 'hole 1/20')
-        assert len(_children_of_graph(namespace)) == len(GRAPH_NODES)
+        assert sorted(set(_children_of_graph(namespace)) - {process.pid}) == sorted(_children(process.pid))
+        assert len(_children(process.pid)) == len(GRAPH_NODES) + 1     # and the recorder
         # Without a terminal the progress is one plain line per hole, no carriage-return frames.
         assert not any('\r' in line for line in lines)
         process.send_signal(signum)
@@ -80,6 +89,22 @@ def test_a_signal_stops_every_child(tmp_path, signum, status):
             process.wait(60)
     assert process.returncode == status, err
     _assert_no_child_left(namespace)
+
+
+def test_sigkill_mid_job_leaves_no_child(tmp_path):
+    """No code of acme-cell runs: the kernel's parent-death signal ends every child (each stops on SIGTERM)."""
+    process, namespace = _start_cell(tmp_path, holes=20)
+    try:
+        _read_until(process, 'drilling 20 holes')
+        children = _children(process.pid)
+        assert len(children) == len(GRAPH_NODES) + 1
+        process.kill()
+        process.wait()
+        left = wait_gone(children, 30.0)
+    finally:
+        for pid in _children_of_graph(namespace):
+            os.kill(pid, signal.SIGKILL)                # a failed test leaves no graph behind
+    assert left == [], f'alive 30 s after acme-cell was killed: {[Path(f"/proc/{p}/cmdline").read_bytes() for p in left]}'
 
 
 def test_a_dying_child_stops_the_graph_and_is_named(tmp_path):

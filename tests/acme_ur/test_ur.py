@@ -1,11 +1,13 @@
 """The mock UR (ur_robot_driver's names and types) and the two-panel cell example end to end."""
 import json
 import os
+import signal
 import subprocess
 import sys
 import threading
 import time
 import uuid
+from pathlib import Path
 
 import pytest
 import rclpy
@@ -13,8 +15,10 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from ur_msgs.msg import IOStates
 
+from acme_sequencer.cell import GRAPH_NODES
 from acme_ur.ur_cell import GRIPPER_PIN, UrClient
 from acme_ur.ur_mock import DEFAULT_PROGRAMS, UrMock, UrRobot
+from tests.acme_common.test_processes import wait_gone
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -80,7 +84,8 @@ def test_two_panels_with_a_fault_on_the_second(tmp_path):
     journal = tmp_path / 'journal'
     run = subprocess.run([sys.executable, '-m', 'acme_ur.ur_cell', '--speed', '10', '--holes', '2',
                           '--drill-time', '2', '--fault-on-second', '--namespace', f'/urc{uuid.uuid4().hex[:6]}',
-                          '--journal-dir', str(journal), '--log-dir', str(tmp_path)],
+                          '--journal-dir', str(journal), '--log-dir', str(tmp_path),
+                          '--record-dir', str(tmp_path / 'recordings')],
                          capture_output=True, text=True, timeout=280, env=dict(os.environ))
     out = run.stdout
     assert run.returncode == 1, out + run.stderr
@@ -98,3 +103,29 @@ def test_two_panels_with_a_fault_on_the_second(tmp_path):
     assert 'stopping: panel 2 not complete' in out and '1 of 2 panels drilled' in out
     records = [json.loads(line) for path in journal.glob('*panel2.jsonl') for line in path.read_text().splitlines()]
     assert any(r.get('outcome') == 'FAILED' and 'cup_2' in r.get('reason', '') for r in records), records
+    # One recording per panel's job, named after it.
+    recordings = sorted(path.name for path in (tmp_path / 'recordings').iterdir())
+    assert [name.rsplit('-', 1)[0].rsplit('panel', 1)[-1] for name in recordings] == ['1', '2'], recordings
+
+
+def test_sigkill_leaves_no_child(tmp_path):
+    """acme-ur-cell killed mid-job (no code of it runs): the graph, its recorder and the mock UR end with it."""
+    cell = subprocess.Popen([sys.executable, '-m', 'acme_ur.ur_cell', '--speed', '10', '--holes', '2',
+                             '--namespace', f'/urk{uuid.uuid4().hex[:6]}', '--journal-dir', str(tmp_path / 'journal'),
+                             '--log-dir', str(tmp_path), '--record-dir', str(tmp_path / 'recordings')],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    children = []
+    try:
+        for line in cell.stdout:
+            if 'two panels of' in line:
+                break
+        children = [int(child) for task in Path(f'/proc/{cell.pid}/task').iterdir()
+                    for child in (task / 'children').read_text().split()]
+        assert len(children) == len(GRAPH_NODES) + 2      # the recorder and the mock UR
+    finally:
+        cell.kill()
+        cell.wait()
+    left = wait_gone(children, 30.0)
+    for pid in left:
+        os.kill(pid, signal.SIGKILL)
+    assert left == [], 'children outlived acme-ur-cell'

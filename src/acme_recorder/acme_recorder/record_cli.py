@@ -4,9 +4,10 @@
     acme-record --duration 60 -o runs/cell    # one bag of 60 s (wall) in runs/cell/<time>/
     acme-record --per-job                     # one bag per drilling job, <job_id>-<time>/, until Ctrl-C
 
-Records joint and motor states, clamp force, vacuum, tool state, TCP pose, /tf and /tf_static,
-the cell handshake, AVC telemetry, /diagnostics, the drill_sequence action's feedback and status,
-and the job's journal records (``<ns>/journal``). On a ROS install ``ros2 bag info DIR`` and
+Records the robot description, joint and motor states, clamp force (and its wrench), vacuum, tool
+state, TCP pose, machine state, /tf and /tf_static, the cell handshake, AVC telemetry, /diagnostics,
+/rosout, the drill_sequence action's feedback and status, and the job's journal records
+(``<ns>/journal``). ``acme-cell`` and ``acme-ur-cell`` start it (``--per-job``) with their graph. On a ROS install ``ros2 bag info DIR`` and
 ``ros2 bag play DIR`` read the result (MCAP storage plugin); Foxglove opens the .mcap file.
 (``ros2 run acme_recorder record`` on a ROS install.)
 """
@@ -72,6 +73,7 @@ def main(argv=None):
     finally:
         bags = recorder.stop()
         executor.shutdown(timeout_sec=2.0)
+        spinner.join(2.0)       # a spin thread still in rcl at exit aborted the interpreter ('terminate called')
         recorder.destroy_node()
         rclpy.try_shutdown()
     for bag in bags:

@@ -1,23 +1,32 @@
 """`acme-cell`: the whole ACME graph in simulation, launch-free, drilling the shipped sample grid.
 
-Starts four processes in the namespace (default ``/acme``), each with ``/clock:=<ns>/clock``:
-the bridge (sim backend, autostart, ``sim.real_time_factor`` = ``--speed``), the kinematics node,
-the state publisher (/tf, /tf_static, robot_description) and the sequencer; then plays the cell in this process: a simulated cobot/PLC that answers the
-``cell_handshake`` (confirms placement on READY_FOR_PLACEMENT, releases after DONE) while the drill
-client sends the job and shows its progress. Prints the per-hole table and the cycle-time summary,
-writes the run report, stops the graph (Ctrl-C cancels the job safely first).
+Starts five nodes in the namespace (default ``/acme``), each in its own process with
+``/clock:=<ns>/clock``: the bridge (sim backend, autostart, ``sim.real_time_factor`` = ``--speed``),
+the kinematics node, the state publisher (/tf, /tf_static, robot_description), the AVC node (sim
+mode, engaged while the drill runs: each hole's vibration RMS and AVC state are in the run report)
+and the sequencer, and before them the recorder (``acme-record --per-job``: one rosbag2/MCAP
+recording per job in ``<report dir>/recordings``; ``--no-record`` turns it off). Then it plays the
+cell in this process: a simulated cobot/PLC that answers the ``cell_handshake`` (confirms placement
+on READY_FOR_PLACEMENT, releases after DONE) while the drill client sends the job and shows its
+progress. Prints the per-hole table and the cycle-time summary, writes the run report, stops the
+graph (Ctrl-C cancels the job safely first).
 
 Curved panels: ``acme-cell --panel cylinder`` (a fuselage barrel) or ``--panel saddle`` (doubly
 curved) gives the sim that surface and drills the matching CAD sample (points and normals);
 ``--kinematic-model gimbal`` switches every node to the gimbal model, which follows the saddle's
-normals that Table 4-1's chain cannot (those holes are skipped, and the report says why).
+normals that Table 4-1's chain cannot (those holes are skipped, and the report says why). A CAD hole
+list of your own: ``acme-cell --poses holes.csv --placement part.yaml`` (the files ``acme-drill``
+takes) builds the sim's panel from its points and normals (a ``grid`` panel through every point,
+tangent to its normal) and drills it, so a program can be tried before the real panel.
 
 Two graphs side by side: ``acme-cell --namespace /acme2`` (same domain, separate names and clocks) or
 ``--domain 7`` (another ROS domain). This is what ``make demo`` runs.
 
 It supervises its children: SIGINT or SIGTERM stops them all (the sequencer first, the bridge last, so
 that the bridge's own safe stop, drill off and Z retracted, is the last word); a child that dies stops
-the others and ends ``acme-cell`` with status 4, naming the child and its log.
+the others and ends ``acme-cell`` with status 4, naming the child and its log. When ``acme-cell``
+itself is killed (SIGKILL, the OOM killer, a crash) the kernel sends each child SIGTERM (a
+parent-death signal set before it runs), so no node outlives it.
 
 ``acme-cell --hmi`` starts the graph and the operator panel (``acme-hmi``, package acme_hmi) and prints
 the panel's URL; the jobs then come from the panel (placement confirmed there) until Ctrl-C.
