@@ -7,7 +7,7 @@ import pytest
 import acme_kinematics as ak
 from acme_hw_bridge.backend import JointGoal
 from acme_hw_bridge.sim import SimConfig, SimMachine
-from acme_hw_bridge.sim.panel import PanelSurface, load_point_normal_grid, nose_contact
+from acme_hw_bridge.sim.panel import PanelSurface, load_point_normal_grid, nose_contact, write_point_normal_grid
 
 K, R_NOSE = 2.77e6, 0.015
 APEX = (0.2944, 0.28547)
@@ -58,6 +58,23 @@ def test_point_normal_grid_holds_each_tangent_plane(tmp_path):
     height, normal = grid.height_and_normal(APEX[0] + 0.03, APEX[1] + 0.07)
     assert height == pytest.approx(-0.02 - math.tan(lean) * 0.07)
     assert _lean_along(normal)[1] == pytest.approx(lean)
+
+
+@pytest.mark.parametrize('yaw', [0.0, 0.6])
+def test_a_grid_written_from_points_in_base_frame_passes_through_each_point_along_its_normal(tmp_path, yaw):
+    # Points and normals in {0}, e.g. a CAD hole list placed on ACME (acme-cell --placement).
+    points = np.array([[0.25, 0.27, -0.028], [0.31, 0.30, -0.0262], [0.28, 0.33, -0.0301]])
+    normals = np.array([[0.03, 0.0, 1.0], [-0.02, 0.04, 1.0], [0.0, -0.05, 1.0]])
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    path = tmp_path / 'cad.csv'
+    write_point_normal_grid(path, points, normals, APEX, -0.02775, yaw, comment='three CAD holes')
+    grid = PanelSurface('grid', APEX, -0.02775, yaw, 1.0, 1.0, *load_point_normal_grid(path))
+    for point, normal in zip(points, normals):
+        height, at = grid.height_and_normal(point[0], point[1])
+        assert height == pytest.approx(point[2], abs=1e-12)
+        np.testing.assert_allclose(at, normal, atol=1e-12)
+    with pytest.raises(ValueError, match=r'point 1: a normal pointing up'):
+        write_point_normal_grid(path, points, normals * [[1, 1, 1], [1, 1, -1], [1, 1, 1]], APEX, 0.0)
 
 
 @pytest.mark.parametrize('text, match', [

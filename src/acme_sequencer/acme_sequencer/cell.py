@@ -439,13 +439,14 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
         if not client.wait_for_sequencer(30.0):
             print(f'acme-cell: the sequencer did not come up; see {log_dir}', file=sys.stderr)
             return 3
-        if not _wait_for_avc(client.node, 60.0):
+        if not _wait_for_avc(graph.namespace, 60.0):
             print(f'acme-cell: the avc node did not come up; see {log_dir}', file=sys.stderr)
             return 3
         if graph.record_dir and not wait_for_recorder(client.node, graph.namespace, 30.0):
             print(f'acme-cell: the recorder did not come up; see {log_dir}', file=sys.stderr)
             return 3
-        print(f'acme-cell: drilling {len(holes)} holes of {poses_path} on a {args.panel} panel, kinematic model '
+        panel = 'a panel from its points and normals' if args.placement else f'a {args.panel} panel'
+        print(f'acme-cell: drilling {len(holes)} holes of {poses_path} on {panel}, kinematic model '
               f'{geometry.model}', flush=True)
         started = time.monotonic()
         run = run_with_progress(client, holes, job_id_for(program_name(poses_path)), prompt_operator=False,
@@ -463,16 +464,30 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
         rclpy.try_shutdown()
 
 
-def _wait_for_avc(node, timeout_s):
-    """True once the AVC node publishes its telemetry (its loop built: seconds of start on a busy machine)."""
+def _wait_for_avc(namespace, timeout_s):
+    """True once the AVC node publishes its telemetry (its loop built: seconds of start on a busy machine).
+
+    A node of its own, spun here: a subscription destroyed while another thread's executor waits on
+    it kills that executor (rclpy InvalidHandle).
+    """
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
     from acme_msgs.msg import AvcTelemetry
 
+    node = rclpy.create_node('cell_avc_wait', namespace=namespace)
     heard = threading.Event()
-    subscription = node.create_subscription(AvcTelemetry, 'avc/telemetry', lambda _: heard.set(), 10)
+    node.create_subscription(AvcTelemetry, 'avc/telemetry', lambda _: heard.set(), 10)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
     try:
-        return heard.wait(timeout_s)
+        deadline = time.monotonic() + timeout_s
+        while not heard.is_set() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.1)
+        return heard.is_set()
     finally:
-        node.destroy_subscription(subscription)
+        executor.shutdown()
+        node.destroy_node()
 
 
 def wait_for_recorder(node, namespace, timeout_s):
