@@ -31,7 +31,7 @@ def processes(tmp_path, sim_speed):
 
     def start(namespace, **kwargs):
         graph = GraphProcesses(namespace, sim_speed, str(tmp_path / namespace.strip('/')), log_dir=str(tmp_path),
-                               **kwargs).start()
+                               avc=False, **kwargs).start()
         graphs.append(graph)
         return graph
     yield start

@@ -42,12 +42,12 @@ def _node_pid(namespace, module):
     return None
 
 
-def _start_cell(tmp_path, holes):
+def _start_cell(tmp_path, holes, *options):
     namespace = f'/acme_run{uuid.uuid4().hex[:8]}'
     process = subprocess.Popen(
         [sys.executable, '-m', 'acme_sequencer.cell', '--namespace', namespace, '--holes', str(holes),
          '--speed', '10', '--journal-dir', str(tmp_path / 'journal'), '--report-dir', str(tmp_path / 'runs'),
-         '--log-dir', str(tmp_path)],
+         '--log-dir', str(tmp_path), *options],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     return process, namespace
 
@@ -74,11 +74,11 @@ def _assert_no_child_left(namespace, timeout_s=5.0):
 
 @pytest.mark.parametrize('signum, status', [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_a_signal_stops_every_child(tmp_path, signum, status):
-    process, namespace = _start_cell(tmp_path, holes=20)
+    process, namespace = _start_cell(tmp_path, 20, '--no-avc')      # the SIGKILL test below has the AVC
     try:
         lines = _read_until(process, 'hole 1/20')
         assert sorted(set(_children_of_graph(namespace)) - {process.pid}) == sorted(_children(process.pid))
-        assert len(_children(process.pid)) == len(GRAPH_NODES) + 1     # and the recorder
+        assert len(_children(process.pid)) == len(GRAPH_NODES)     # the recorder, no avc
         # Without a terminal the progress is one plain line per hole, no carriage-return frames.
         assert not any('\r' in line for line in lines)
         process.send_signal(signum)
@@ -93,7 +93,7 @@ def test_a_signal_stops_every_child(tmp_path, signum, status):
 
 def test_sigkill_mid_job_leaves_no_child(tmp_path):
     """No code of acme-cell runs: the kernel's parent-death signal ends every child (each stops on SIGTERM)."""
-    process, namespace = _start_cell(tmp_path, holes=20)
+    process, namespace = _start_cell(tmp_path, 20)
     try:
         _read_until(process, 'drilling 20 holes')
         children = _children(process.pid)
@@ -108,7 +108,7 @@ def test_sigkill_mid_job_leaves_no_child(tmp_path):
 
 
 def test_a_dying_child_stops_the_graph_and_is_named(tmp_path):
-    process, namespace = _start_cell(tmp_path, holes=20)
+    process, namespace = _start_cell(tmp_path, 20, '--no-avc')
     try:
         _read_until(process, 'drilling 20 holes')
         os.kill(_node_pid(namespace, 'acme_hw_bridge.bridge_node'), signal.SIGKILL)

@@ -116,10 +116,12 @@ class GraphProcesses:
         Where the nodes' output goes (default: inherited stdout/stderr).
     record_dir : str, optional
         Where the recorder writes one recording per job (None: no recorder).
+    avc : bool
+        Whether the AVC node runs (False: a machine without the damper; about 6 s of CPU less at start).
     """
 
     def __init__(self, namespace='/acme', speed=1.0, journal_dir=None, extra_sequencer_params=None,
-                 extra_bridge_params=None, env=None, log_dir=None, kinematic_model=None, record_dir=None):
+                 extra_bridge_params=None, env=None, log_dir=None, kinematic_model=None, record_dir=None, avc=True):
         self.namespace = '/' + namespace.strip('/')
         self.speed = speed
         self.journal_dir = journal_dir
@@ -128,6 +130,7 @@ class GraphProcesses:
         self.env = dict(os.environ if env is None else env)
         self.log_dir = log_dir
         self.record_dir = record_dir
+        self.avc = avc
         # One switch for the whole graph; None keeps config/kinematics.yaml's.
         self.common_params = {ak.MODEL_PARAMETER: kinematic_model} if kinematic_model else {}
         self.processes = {}
@@ -149,7 +152,7 @@ class GraphProcesses:
         for name, module, config_names in GRAPH_NODES:
             if name == 'sequencer':
                 self.start_sequencer()
-            else:
+            elif name != 'avc' or self.avc:
                 self._spawn(name, module, config_names, params.get(name, {}))
         return self
 
@@ -297,7 +300,8 @@ def _parse_args(argv):
                        for name, module, config_names in GRAPH_NODES)
     parser = program_parser('acme-cell', 'acme_sequencer', __doc__.split('\n\n')[0], CELL_EXIT_CODES,
                             epilog='starts, each in its own process, in the graph namespace (use_sim_time, '
-                                   '/clock remapped into it):\n' + starts + '\nand plays the cobot/PLC '
+                                   '/clock remapped into it):\n' + starts + f'\n  {RECORDER[0]:<15} python -m '
+                                   f'{RECORDER[1]} --per-job (unless --no-record)\nand plays the cobot/PLC '
                                    '(cell_handshake) and the drill client in this process.')
     parser.add_argument('--namespace', default='/acme', help='graph namespace (default /acme)')
     parser.add_argument('--domain', type=int, help='ROS_DOMAIN_ID for the whole graph (default: inherited)')
@@ -317,6 +321,7 @@ def _parse_args(argv):
     parser.add_argument('--journal-dir', help='journal directory (default: a fresh temporary one)')
     parser.add_argument('--report-dir', type=Path, default=Path('runs'), help='run report directory (default runs/)')
     parser.add_argument('--log-dir', help='node output to files here (default: a temporary directory)')
+    parser.add_argument('--no-avc', action='store_true', help='no AVC node (a machine without the damper)')
     parser.add_argument('--no-record', action='store_true', help='no job recordings (default: one rosbag2/MCAP '
                         'recording per job in <report dir>/recordings, acme-record --per-job)')
     parser.add_argument('--no-progress', action='store_true')
@@ -386,7 +391,8 @@ def main(argv=None):
     journal_dir = args.journal_dir or tempfile.mkdtemp(prefix='acme-journal-')
     record_dir = None if args.no_record else args.report_dir / 'recordings'
     graph = GraphProcesses(args.namespace, args.speed, journal_dir, extra_bridge_params=bridge_params,
-                           log_dir=log_dir, kinematic_model=args.kinematic_model, record_dir=record_dir)
+                           log_dir=log_dir, kinematic_model=args.kinematic_model, record_dir=record_dir,
+                           avc=not args.no_avc)
     died = []
 
     def on_node_death(error):
@@ -399,8 +405,8 @@ def main(argv=None):
     signal.signal(signal.SIGUSR1, raise_in_main)
     signal.signal(signal.SIGTERM, raise_in_main)
     try:
-        print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics, state publisher, avc (sim) and '
-              f'sequencer in {graph.namespace} (ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in '
+        print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics, state publisher, '
+              f'{"" if graph.avc else "no "}avc (sim) and sequencer in {graph.namespace} (ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in '
               f'{log_dir}; ' + (f'one recording per job in {record_dir}' if record_dir else 'no recording'),
               flush=True)
         graph.start()
@@ -439,7 +445,7 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
         if not client.wait_for_sequencer(30.0):
             print(f'acme-cell: the sequencer did not come up; see {log_dir}', file=sys.stderr)
             return 3
-        if not _wait_for_avc(graph.namespace, 60.0):
+        if graph.avc and not _wait_for_avc(graph.namespace, 60.0):
             print(f'acme-cell: the avc node did not come up; see {log_dir}', file=sys.stderr)
             return 3
         if graph.record_dir and not wait_for_recorder(client.node, graph.namespace, 30.0):
