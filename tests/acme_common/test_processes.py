@@ -69,3 +69,29 @@ def test_a_refused_request_is_an_error_in_the_parent(monkeypatch):
     monkeypatch.setattr(processes, '_PRCTL', lambda *args: -1)
     with pytest.raises(subprocess.SubprocessError):
         start_child([sys.executable, '-c', 'pass'])
+
+
+SLOW_NODE = '''
+import sys, time
+from rclpy.node import Node
+from acme_common.graph import run_node
+class Slow(Node):
+    def __init__(self):
+        super().__init__('slow_build')
+        print('building', flush=True)
+        time.sleep(600)                 # the AVC building its models on a busy machine
+sys.exit(run_node(Slow, ['slow']))
+'''
+
+
+def test_a_node_still_building_ends_at_once_on_sigterm():
+    # The parent-death signal of a node that had not finished starting: rclpy's handler would only wake an
+    # executor that does not spin yet, and the orphan lived on until its build ended.
+    node = subprocess.Popen([sys.executable, '-c', SLOW_NODE], stdout=subprocess.PIPE, text=True)
+    try:
+        assert node.stdout.readline() == 'building\n'
+        node.terminate()
+        assert node.wait(10.0) == -signal.SIGTERM
+    finally:
+        node.kill()
+        node.wait()

@@ -10,6 +10,7 @@ import sys
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.signals import SignalHandlerOptions, install_signal_handlers
 from rclpy.utilities import remove_ros_args
 
 from .cli import program_parser
@@ -62,13 +63,20 @@ def run_node(make_node, args=None, num_threads=2, on_start=None, on_exit=None):
     """
     argv = sys.argv if args is None else args
     _answer_help_and_version(make_node, argv)
-    rclpy.init(args=graph_ros_args(argv))
+    # rclpy's handlers only wake an executor: a SIGTERM while the node builds (seconds for the AVC's
+    # models on a busy machine; nothing is driven yet) would wait for the build. Python's defaults end it
+    # at once (SIGTERM) or raise KeyboardInterrupt (Ctrl-C); rclpy's take over once there is a node to spin.
+    rclpy.init(args=graph_ros_args(argv), signal_handler_options=SignalHandlerOptions.NO)
     try:
         node = make_node()
     except ValueError as error:
         print(f'{getattr(make_node, "__name__", "node")}: refused: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
+    except KeyboardInterrupt:
+        rclpy.try_shutdown()
+        return 0
+    install_signal_handlers(SignalHandlerOptions.ALL)
     executor = MultiThreadedExecutor(num_threads=num_threads)
     executor.add_node(node)
     try:
