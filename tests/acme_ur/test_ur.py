@@ -126,6 +126,7 @@ def test_sigkill_leaves_no_child(tmp_path):
         cell.kill()
         cell.wait()
     left = wait_gone(children, 30.0)
+    alive = {pid: Path(f'/proc/{pid}/cmdline').read_bytes().replace(b'\0', b' ')[:120] for pid in left}
     for pid in left:
         os.kill(pid, signal.SIGKILL)
-    assert left == [], 'children outlived acme-ur-cell'
+    assert alive == {}, 'children outlived acme-ur-cell'
