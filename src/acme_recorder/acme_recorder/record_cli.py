@@ -11,6 +11,7 @@ state, TCP pose, machine state, /tf and /tf_static, the cell handshake, AVC tele
 ``ros2 bag play DIR`` read the result (MCAP storage plugin); Foxglove opens the .mcap file.
 (``ros2 run acme_recorder record`` on a ROS install.)
 """
+import signal
 import sys
 import threading
 import time
@@ -18,7 +19,7 @@ import time
 from acme_common.cli import exits_quietly_on_closed_pipe, program_parser
 
 __all__ = ['main']
-EXIT_CODES = {0: 'recorded and closed (also after Ctrl-C)', 2: 'bad arguments or parameters'}
+EXIT_CODES = {0: 'recorded and closed (also after Ctrl-C or SIGTERM)', 2: 'bad arguments or parameters'}
 
 
 def _parse_args(argv):
@@ -45,12 +46,16 @@ def main(argv=None):
     import rclpy
     from rclpy.executors import MultiThreadedExecutor
     from rclpy.parameter import Parameter
+    from rclpy.signals import SignalHandlerOptions
 
     from acme_common.graph import graph_ros_args
 
     from .recorder_node import Recorder
 
-    rclpy.init(args=graph_ros_args([], args.namespace))
+    # SIGTERM (also the parent-death signal under acme-cell) closes the bag as Ctrl-C does; rclpy's own
+    # handlers would only shut its context down and leave this loop running.
+    rclpy.init(args=graph_ros_args([], args.namespace), signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     overrides = [Parameter('output_dir', value=args.output_dir), Parameter('per_job', value=args.per_job),
                  Parameter('journal_dir', value=args.journal_dir), Parameter('bag_name', value=args.name),
                  Parameter('use_sim_time', value=args.use_sim_time)]

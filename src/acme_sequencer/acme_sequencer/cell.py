@@ -129,6 +129,8 @@ class GraphProcesses:
         self.extra_bridge_params = dict(extra_bridge_params or {})
         self.env = dict(os.environ if env is None else env)
         self.log_dir = log_dir
+        if log_dir:
+            Path(log_dir).mkdir(parents=True, exist_ok=True)
         self.record_dir = record_dir
         self.avc = avc
         # One switch for the whole graph; None keeps config/kinematics.yaml's.
