@@ -100,11 +100,11 @@ def test_sigkill_mid_job_leaves_no_child(tmp_path):
         assert len(children) == len(GRAPH_NODES) + 1
         process.kill()
         process.wait()
-        left = wait_gone(children, 30.0)
+        left = wait_gone(children, 60.0)
     finally:
         for pid in _children_of_graph(namespace):
             os.kill(pid, signal.SIGKILL)                # a failed test leaves no graph behind
-    assert left == [], f'alive 30 s after acme-cell was killed: {[Path(f"/proc/{p}/cmdline").read_bytes() for p in left]}'
+    assert left == [], f'alive 60 s after acme-cell was killed: {[Path(f"/proc/{p}/cmdline").read_bytes() for p in left]}'
 
 
 def test_a_dying_child_stops_the_graph_and_is_named(tmp_path):

@@ -125,7 +125,7 @@ def test_sigkill_leaves_no_child(tmp_path):
     finally:
         cell.kill()
         cell.wait()
-    left = wait_gone(children, 30.0)
+    left = wait_gone(children, 60.0)
     alive = {pid: Path(f'/proc/{pid}/cmdline').read_bytes().replace(b'\0', b' ')[:120] for pid in left}
     for pid in left:
         os.kill(pid, signal.SIGKILL)

@@ -54,7 +54,9 @@ class UrClient:
         self._types = {'Trigger': Trigger, 'Load': Load, 'SetIO': SetIO}
         self._running = threading.Condition()
         self.program_running = None
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+        # Depth 10: a short program's true and false both arrive, however late this callback runs (with depth 1
+        # a busy machine kept only the false, and the program looked never started: compliant.urp, 0.05 s at x10).
+        latched = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
         node.create_subscription(Bool, f'{base}/io_and_status_controller/robot_program_running', self._on_running,
                                  latched)
 
