@@ -54,8 +54,10 @@ class UrClient:
         self._types = {'Trigger': Trigger, 'Load': Load, 'SetIO': SetIO}
         self._running = threading.Condition()
         self.program_running = None
-        # Depth 10: a short program's true and false both arrive, however late this callback runs (with depth 1
-        # a busy machine kept only the false, and the program looked never started: compliant.urp, 0.05 s at x10).
+        self._program_started = False
+        # A short program's true and false may both come before run_program looks (compliant.urp: 0.05 s at
+        # x10): depth 10 keeps the true, the callback keeps that it came. With depth 1 a busy machine kept only
+        # the false, and the program looked never started.
         latched = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
         node.create_subscription(Bool, f'{base}/io_and_status_controller/robot_program_running', self._on_running,
                                  latched)
@@ -63,6 +65,7 @@ class UrClient:
     def _on_running(self, msg):
         with self._running:
             self.program_running = msg.data
+            self._program_started = self._program_started or msg.data   # kept: its end may follow before we look
             self._running.notify_all()
 
     def wait_until_ready(self, timeout_s=20.0):
@@ -85,15 +88,14 @@ class UrClient:
             raise RuntimeError(f'load_program {name}: {answer.answer}')
         with self._running:
             self.program_running = None          # the next latched value is this program's
+            self._program_started = False
         answer = self._call(self._play, self._types['Trigger'].Request())
         if not answer.success:
             raise RuntimeError(f'play {name}: {answer.message}')
         deadline = time.monotonic() + timeout_s
         with self._running:
-            started = False
             while True:
-                started = started or self.program_running is True
-                if started and self.program_running is False:
+                if self._program_started and self.program_running is False:
                     return
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
