@@ -407,9 +407,10 @@ def main(argv=None):
     signal.signal(signal.SIGUSR1, raise_in_main)
     signal.signal(signal.SIGTERM, raise_in_main)
     try:
+        domain = os.environ.get('ROS_DOMAIN_ID', '0')
         print(f'acme-cell: starting bridge (sim x{args.speed:g}), kinematics, state publisher, '
-              f'{"" if graph.avc else "no "}avc (sim) and sequencer in {graph.namespace} (ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); node logs in '
-              f'{log_dir}; ' + (f'one recording per job in {record_dir}' if record_dir else 'no recording'),
+              f'{"" if graph.avc else "no "}avc (sim) and sequencer in {graph.namespace} (ROS_DOMAIN_ID={domain}); '
+              f'node logs in {log_dir}; ' + (f'one recording per job in {record_dir}' if record_dir else 'no recording'),
               flush=True)
         graph.start()
         graph.watch(on_node_death)
@@ -447,7 +448,7 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
         if not client.wait_for_sequencer(30.0):
             print(f'acme-cell: the sequencer did not come up; see {log_dir}', file=sys.stderr)
             return 3
-        if graph.avc and not _wait_for_avc(graph.namespace, 60.0):
+        if graph.avc and not _wait_for_avc(graph.namespace, 120.0):
             print(f'acme-cell: the avc node did not come up; see {log_dir}', file=sys.stderr)
             return 3
         if graph.record_dir and not wait_for_recorder(client.node, graph.namespace, 30.0):
