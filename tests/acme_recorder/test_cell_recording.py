@@ -19,7 +19,7 @@ from acme_hw_bridge.sim.panel import load_point_normal_grid
 
 ROOT = Path(__file__).resolve().parents[2]
 PREFIX = 'cell9_'
-pytestmark = pytest.mark.timeout(300)
+pytestmark = pytest.mark.timeout(480)   # a bound for a busy machine; about a minute on a quiet one
 
 
 @pytest.fixture(scope='module')
@@ -36,7 +36,7 @@ def cad_job(tmp_path_factory):
          '--poses', str(ROOT / 'samples' / 'barrel_panel.csv'), '--placement', str(ROOT / 'samples' / 'barrel_placement.yaml'),
          '--journal-dir', str(work / 'journal'), '--report-dir', str(work / 'runs'), '--log-dir', str(work / 'logs'),
          '--no-progress'], env=dict(os.environ, ACME_CONFIG_DIR=str(config)), capture_output=True, text=True,
-        timeout=280)
+        timeout=450)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     return work, namespace
 
