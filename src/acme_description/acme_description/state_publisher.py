@@ -29,6 +29,7 @@ from tf2_msgs.msg import TFMessage
 
 import acme_kinematics as ak
 from acme_common.conversions import quaternion_from_matrix
+from acme_common.frames import frame_prefix
 from acme_common.graph import run_node
 from acme_common.parameters import declare
 

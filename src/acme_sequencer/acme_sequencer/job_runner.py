@@ -151,7 +151,9 @@ class PlantStats:
                     'feed_end_reached': self._feed_end,
                     'vibration_rms_m_s2': math.sqrt(self._avc_square_sum / self._avc_count)
                     if self._avc_count else math.nan,
-                    'avc_state': ', '.join(sorted(self._avc_states))}
+                    # 'off' before the AVC's engagement caught up with the drill is latency, not a state of the hole.
+                    'avc_state': ', '.join(sorted(self._avc_states - {'off'} if 'engaged' in self._avc_states
+                                                  else self._avc_states))}
 
 
 class MotionHandle(Protocol):
