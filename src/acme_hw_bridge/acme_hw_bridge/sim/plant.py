@@ -323,8 +323,8 @@ class SimMachine:
     def _update_pins(self) -> None:
         """What the board's inputs read now."""
         pins = self._pins
-        pins.z_positions_m = [float(z) for z in self._z_pos]
-        pins.vacuum_pa = [float(v) for v in self._vacuum_reading]
+        pins.z_positions_m = self._z_pos.tolist()
+        pins.vacuum_pa = self._vacuum_reading.tolist()
         pins.air_pressure_pa = self._supply_air_pa
         pins.feed_at_end = self._feed >= self.config.drill_stroke_m - 1e-6
         pins.estop, pins.cobot_stop = self._estop, self._cobot_stop
