@@ -120,7 +120,7 @@ class StatePublishers:
                 threshold=il.config.clamp_force_threshold_n,
                 above_threshold=il.clamp_above_threshold(state) and sample.force_n >= il.config.clamp_force_threshold_n,
                 sample_rate=sample.sample_rate_hz, stale=False))
-            wrench = WrenchStamped(header=to_header(sample.stamp_s), wrench=Wrench())
+            wrench = WrenchStamped(header=self._stamps.header(sample.stamp_s), wrench=Wrench())
             wrench.header.frame_id, wrench.wrench.force.z = self._tcp_frame, float(sample.force_n)
             self._wrench_pub.publish(wrench)
             self.publish_stamps['clamp_force'].append(sample.stamp_s)
