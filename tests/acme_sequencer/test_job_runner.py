@@ -240,7 +240,8 @@ def test_a_fault_while_drilling_stops_safely_journals_the_hole_and_the_job_resum
 
 def test_cancel_while_drilling_retracts_and_records_the_hole(cell):
     holes = GRID[7:9]
-    cell.on_phase = lambda phase, index: phase is Phase.DRILLING and cell.runner.request_cancel()
+    # The operator cancels once the machine's drill is on.
+    cell.port.observers.append(lambda state, now_s: state.tool.drill_on and cell.runner.request_cancel())
     report = cell.drill(holes, placement_confirmed=True, drill_time_s=5.0)
     assert report.phase is Phase.CANCELLED and report.cancelled
     first, second = report.holes
