@@ -205,17 +205,17 @@ class RosPort:
         accepted = self._answer(self._drill.send_goal_async(goal), 'drill goal')
         if not accepted.accepted:
             return _Done(DrillOutcome(DrillError.BUSY, 'drill goal not accepted by the bridge'))
-        handle = _GoalHandle(accepted, self._wake, _drill_outcome)
-        heartbeat = UUID(uuid=list(accepted.goal_id.uuid))
+        heartbeat, ended = UUID(uuid=list(accepted.goal_id.uuid)), threading.Event()
 
         # Heartbeats from a thread of their own (wall clock), not an executor timer that busy callbacks
-        # could delay; they end with the goal (done or cancelled).
+        # could delay, started before the result request (which may wait for the client's lock); they
+        # end with the goal (done or cancelled).
         def beat():
             self._heartbeat.publish(heartbeat)    # at once: the bridge counts the silence from the acceptance
-            while not handle.ended.wait(_HEARTBEAT_WALL_S):
+            while not ended.wait(_HEARTBEAT_WALL_S):
                 self._heartbeat.publish(heartbeat)
         threading.Thread(target=beat, name='drill-heartbeat', daemon=True).start()
-        return handle
+        return _GoalHandle(accepted, self._wake, _drill_outcome, ended)
 
     def set_vacuum(self, on):
         reply = self.call('vacuum', SetBool.Request(data=bool(on)))
@@ -270,9 +270,9 @@ class RosPort:
 class _GoalHandle:
     """An accepted action goal as a MotionHandle / DrillHandle."""
 
-    def __init__(self, goal_handle, wake, to_outcome):
+    def __init__(self, goal_handle, wake, to_outcome, ended=None):
         self._goal_handle, self._to_outcome = goal_handle, to_outcome
-        self.ended = threading.Event()
+        self.ended = ended or threading.Event()
         self._result = goal_handle.get_result_async()
         self._result.add_done_callback(lambda _: (self.ended.set(), wake()))
 
