@@ -100,7 +100,8 @@ class Client:
         node.create_subscription(JointState, 'motor_states', self._on_joints, qos_profile_sensor_data)
         # Reliable (the bridge publishes reliably): a dropped sample could hide a short drill-on edge.
         node.create_subscription(ToolState, 'tool_state', self._on_tool, 50)
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        # Latched, and deep enough to keep every state of a quick succession (ATTACHED then DRILLING).
+        latched = QoSProfile(depth=20, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
         node.create_subscription(CellHandshake, 'cell_handshake', self._on_handshake, latched)
         self._inject = node.create_client(InjectFault, 'inject_fault')
