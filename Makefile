@@ -12,7 +12,7 @@ UPSTREAM_SOURCES := $(shell find src/upstream_interfaces -type f)
 
 .PHONY: env interfaces browser demo test bench bench-full run-benches clean
 
-env: $(VENV)/.installed $(VENV)/.interfaces $(VENV)/.upstream_interfaces
+env: $(VENV)/.installed $(VENV)/.interfaces $(VENV)/.upstream_interfaces $(VENV)/.avc_step
 
 $(VENV)/.installed: requirements.txt $(wildcard $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/pyproject.toml))
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -57,6 +57,13 @@ build-upstream-%:
 	$(call build_interfaces,$*,src/upstream_interfaces/$*)
 
 interfaces: $(VENV)/.interfaces
+
+# The AVC's compiled step (C through cffi, docs/avc-live.md): an extension module next to the
+# acme_avc sources (installed editable); without it the pure-Python step runs.
+AVC_STEP_SOURCES := $(wildcard src/acme_avc/acme_avc/cstep/*.c src/acme_avc/acme_avc/cstep/*.h src/acme_avc/acme_avc/cstep/*.py)
+$(VENV)/.avc_step: $(VENV)/.installed $(AVC_STEP_SOURCES)
+	$(PY) src/acme_avc/acme_avc/cstep/build.py
+	touch $@
 
 demo: env
 	$(VENV)/bin/acme-cell

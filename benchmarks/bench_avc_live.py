@@ -11,7 +11,8 @@ then reads its telemetry ring every 20 ms as the node does and judges every peri
 - overruns: periods whose work ended after the next deadline (their missed deadlines dropped);
 - jitter: |period start - previous period start - nominal period|, p50 / p99 / max;
 - lateness: period start - its deadline (how late the sleep + spin woke), p99 / max;
-- work: time of one period's step (sensors, controller, supervisor, simulated damper), p50 / p99 / max;
+- work: time of one period's step (sensors, controller, supervisor, simulated damper), p50 / p99 / max,
+  and the part of it in the controller and the supervisor (the compiled step's, ``--step``);
 - worst preemption: the longest gap between two clock reads while spinning to a deadline, the
   loop being off its core (another task, an interrupt, the hypervisor descheduling the vCPU);
 - periods longer than 5 and than ``live.stall_periods`` periods (what a watchdog at that limit
@@ -26,7 +27,7 @@ Prints the machine (cores, kernel, PREEMPT_RT, isolated cores, RT throttling, lo
 line per run, then ONE JSON line. Others share this machine: the load average printed with each
 run says how alone "alone" was.
 
-    .venv/bin/python benchmarks/bench_avc_live.py [--run-s 60] [--rates 5000 10000] [--no-load]
+    .venv/bin/python benchmarks/bench_avc_live.py [--run-s 60] [--rates 5000 10000] [--no-load] [--step python]
 """
 import argparse
 import json
@@ -198,6 +199,7 @@ def run(settings, run_s, background=None):
     span_s = sum((part['start_ns'][-1] - part['start_ns'][0]) * 1e-9 for part in parts if len(part) > 1)
     jitter = np.abs(periods - period_s)
     late, work, gap = records['late_ns'] * 1e-9, records['work_ns'] * 1e-9, records['gap_ns'] * 1e-9
+    control = records['control_ns'] * 1e-9
     overruns = int(np.count_nonzero(records['flags'] & OVERRAN))
     accel, uncontrolled = records['accel'], records['accel_uncontrolled']
     stall_periods = settings.values['live.stall_periods']
@@ -207,6 +209,8 @@ def run(settings, run_s, background=None):
             'jitter_max_us': round(1e6 * jitter.max(), 1), 'late_p99_us': round(1e6 * np.percentile(late, 99), 2),
             'late_max_us': round(1e6 * late.max(), 1), 'work_p50_us': round(1e6 * np.percentile(work, 50), 2),
             'work_p99_us': round(1e6 * np.percentile(work, 99), 2), 'work_max_us': round(1e6 * work.max(), 1),
+            'control_p50_us': round(1e6 * np.percentile(control, 50), 2),
+            'control_p99_us': round(1e6 * np.percentile(control, 99), 2), 'control_max_us': round(1e6 * control.max(), 1),
             'worst_preemption_us': round(1e6 * gap.max(), 1),
             'preemptions_over_20us': int(np.count_nonzero(gap > 20e-6)),
             'gaps_over_5_periods': int(np.count_nonzero(periods > 5 * period_s)),
@@ -221,6 +225,8 @@ def main():
     parser.add_argument('--run-s', type=float, default=60.0, help='length of each run, s (default 60)')
     parser.add_argument('--rates', type=float, nargs='+', default=[5000.0, 10000.0], help='loop rates, Hz')
     parser.add_argument('--no-load', action='store_true', help='skip the runs under the demo cell')
+    parser.add_argument('--step', choices=('auto', 'compiled', 'python'), default=None,
+                        help="the loop's step (default: config/avc.yaml's, auto: compiled when built)")
     parser.add_argument('--floor-child', nargs=3, type=float, metavar=('RATE_HZ', 'RUN_S', 'PARENT_PID'),
                         help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -250,8 +256,9 @@ def main():
         for condition, loaded in conditions:
             for rate in args.rates:
                 # A start takes minutes on a machine this loaded: the run judges periods, not start-up.
-                settings = load_settings(ROOT / 'config' / 'avc.yaml', {'mode': 'live', 'rate_hz': rate,
-                                                                         'sim_load_case': 'sine', 'live.start_timeout_s': 300.0})
+                settings = load_settings(ROOT / 'config' / 'avc.yaml', {
+                    'mode': 'live', 'rate_hz': rate, 'sim_load_case': 'sine', 'live.start_timeout_s': 300.0,
+                    **({} if args.step is None else {'step': args.step})})
                 if loaded:
                     with DemoCell(directory) as cell:
                         time.sleep(5.0)  # the graph up and drilling
@@ -267,7 +274,9 @@ def main():
                       f'({100 * result["overrun_fraction"]:.3f} %), jitter p50 {result["jitter_p50_us"]:.1f} / p99 '
                       f'{result["jitter_p99_us"]:.1f} / max {result["jitter_max_us"]:.0f} us, lateness p99 '
                       f'{result["late_p99_us"]:.1f} / max {result["late_max_us"]:.0f} us, step p50 '
-                      f'{result["work_p50_us"]:.1f} / p99 {result["work_p99_us"]:.1f} / max {result["work_max_us"]:.0f} us, '
+                      f'{result["work_p50_us"]:.1f} / p99 {result["work_p99_us"]:.1f} / max {result["work_max_us"]:.0f} us '
+                      f'(controller + supervisor p50 {result["control_p50_us"]:.1f} / p99 {result["control_p99_us"]:.1f} / '
+                      f'max {result["control_max_us"]:.0f} us), '
                       f'worst preemption {result["worst_preemption_us"]:.0f} us '
                       f'({result["preemptions_over_20us"]} over 20 us), nose RMS x{result["accel_rms_ratio"]} of uncontrolled, '
                       f'{result["lost_records"]} records lost; periods longer than 5 / {stall} periods: '

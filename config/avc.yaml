@@ -5,6 +5,8 @@
 avc:
   ros__parameters:
     mode: sim                     # sim: lockstep with the structural model; live: real-time loop
+    step: auto                    # controller + supervisor per sample: compiled (C, built by `make env`) |
+                                  # python (the reference) | auto: compiled when built, else python
     rate_hz: 5000.0               # control loop rate
     telemetry_rate_hz: 50.0       # avc/telemetry and /diagnostics
     controller: velocity_fb_tone_ff   # thesis_pp | velocity_fb | velocity_fb_tone_ff

@@ -34,6 +34,7 @@ from acme_common.graph import run_node
 from acme_common.joints import JOINT_NAMES, TILT_A, TILT_B
 from acme_msgs.msg import AvcTelemetry, ToolState
 
+from . import compiled
 from .actuator import damper_gravity_m_s2
 
 from .live_loop import LiveLoop
@@ -83,7 +84,7 @@ class AvcNode(Node):
                                             name='avc_loop', daemon=True)
         self._thread.start()
         self.get_logger().info(f'avc: {values["mode"]} loop at {values["rate_hz"]:.0f} Hz, controller '
-                               f'{controller.name}, waiting for drill_on or avc/enable')
+                               f'{controller.name}, {compiled.describe(values["step"])}, waiting for drill_on or avc/enable')
 
     def _report_live_start(self):
         """Log what real time the loop process got (or why it did not start)."""

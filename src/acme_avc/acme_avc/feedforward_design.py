@@ -94,16 +94,32 @@ class FeedforwardSchedule:
     phase_margin_deg: np.ndarray
     path_corrections: np.ndarray = None
 
+    def __post_init__(self):
+        # The corrections as log-magnitude, phase and the phase step to the next grid point, so that
+        # an interpolation is real arithmetic (the compiled step does the same, acme_avc.compiled).
+        if self.path_corrections is not None:
+            c = np.asarray(self.path_corrections, dtype=complex)
+            object.__setattr__(self, 'log_magnitude', np.ascontiguousarray(np.log(np.abs(c))))
+            object.__setattr__(self, 'phase', np.ascontiguousarray(np.angle(c)))
+            step = np.zeros_like(self.phase)
+            step[:-1] = np.angle(c[1:] / c[:-1])
+            object.__setattr__(self, 'phase_step', step)
+
     def path_correction(self, frequency_hz):
-        """Design path over the model's per harmonic at a frequency: interpolated in log-magnitude
-        and phase between the grid points (1 outside the grid or without corrections)."""
+        """Design path over the model's per harmonic at a frequency (a tuple of complex): interpolated in
+        log-magnitude and phase between the grid points (1 outside the grid or without corrections)."""
         f = self.frequencies_hz
         if self.path_corrections is None or not f[0] <= frequency_hz <= f[-1]:
-            return np.ones(len(self.harmonics), dtype=complex)
+            return tuple(1.0 + 0j for _ in self.harmonics)
         i = min(max(int(np.searchsorted(f, frequency_hz)), 1), len(f) - 1)
         x = (frequency_hz - f[i - 1]) / (f[i] - f[i - 1])
-        lo, hi = self.path_corrections[i - 1], self.path_corrections[i]
-        return lo * (hi / lo) ** x
+        corrections = []
+        for j in range(len(self.harmonics)):
+            lo = float(self.log_magnitude[i - 1, j])
+            magnitude = math.exp(lo + x * (float(self.log_magnitude[i, j]) - lo))
+            phase = float(self.phase[i - 1, j]) + x * float(self.phase_step[i - 1, j])
+            corrections.append(complex(magnitude * math.cos(phase), magnitude * math.sin(phase)))
+        return tuple(corrections)
 
     def scale(self, frequency_hz):
         """Scales at a frequency: the smaller of the two grid points around it (0 outside the grid)."""

@@ -39,7 +39,7 @@ from multiprocessing import shared_memory
 
 import numpy as np
 
-from . import plant_id
+from . import compiled, plant_id
 from .closed_loop import DamperPlant
 from .loop import LoopSnapshot, build_sim_loop
 from .plant_set import plant_variants
@@ -52,12 +52,13 @@ __all__ = ['LiveLoop', 'LoopChannel', 'GatedDamper', 'TELEMETRY', 'OVERRAN', 'SA
 
 #: One record per period, loop -> node. Times in ns (CLOCK_MONOTONIC), the rest SI. ``period``: periods
 #: run before this one; ``accel_measured``, ``stroke_measured``: the sensors as the loop read them;
-#: ``sample``, ``excitation``: the multisine sample an Excitation played and its force (-1, NaN: none).
+#: ``sample``, ``excitation``: the multisine sample an Excitation played and its force (-1, NaN: none);
+#: ``control_ns``: the part of ``work_ns`` spent in the controller and the supervisor.
 TELEMETRY = np.dtype([('start_ns', '<i8'), ('late_ns', '<i8'), ('work_ns', '<i8'), ('gap_ns', '<i8'),
                       ('accel', '<f8'), ('accel_uncontrolled', '<f8'), ('stroke', '<f8'), ('force', '<f8'),
                       ('force_rms', '<f8'), ('gain', '<f8'), ('spindle_hz', '<f8'), ('gravity', '<f8'),
                       ('flags', '<u8'), ('period', '<u8'), ('accel_measured', '<f8'), ('stroke_measured', '<f8'),
-                      ('sample', '<i8'), ('excitation', '<f8')])
+                      ('sample', '<i8'), ('excitation', '<f8'), ('control_ns', '<i8')])
 #: flags bits of a TELEMETRY record.
 OVERRAN, SATURATED, AT_STOP, SPINDLE_LOCKED = 1, 2, 4, 8
 #: One JSON message, node -> loop.
@@ -284,7 +285,7 @@ def _run(channel, settings):
     signal.signal(signal.SIGTERM, lambda *_: setattr(stop, 'signalled', True))
     report = make_realtime(None if values['live.cpu'] < 0 else values['live.cpu'], values['live.priority'],
                            values['live.wake_latency_us'])
-    channel.set_text('report', report.summary())
+    channel.set_text('report', f'{report.summary()}; {compiled.describe(values["step"])}')
     reason = ['']
 
     def on_period(start_ns, late_ns, work_ns, gap_ns, overran):
@@ -296,7 +297,7 @@ def _run(channel, settings):
         telemetry.put(start_ns, late_ns, work_ns, gap_ns, source.accel_m_s2, source.accel_uncontrolled_m_s2,
                       source.stroke_m, source.force_n, source.thermal_rms_n, supervisor.gain, spindle_hz,
                       loop.gravity_axis_m_s2, flags, loop.steps - 1, accel, stroke,
-                      getattr(controller, 'sample', -1), getattr(controller, 'reference_n', math.nan))
+                      getattr(controller, 'sample', -1), getattr(controller, 'reference_n', math.nan), loop.control_ns)
         words[_W_HEARTBEAT] = loop.steps
         if supervisor.reason != reason[0]:
             reason[0] = supervisor.reason

@@ -26,6 +26,7 @@ import time
 
 import numpy as np
 
+from . import compiled
 from .cases import thesis_cases
 from .closed_loop import DamperPlant
 from .structure import loads
@@ -36,6 +37,8 @@ __all__ = ['ControlLoop', 'LoopSnapshot', 'LoopTiming', 'sim_load', 'build_sim_l
 _IDLE = (SupervisorState.OFF, SupervisorState.TRIPPED)
 
 _SPIN_S = 1.0e-4
+
+_clock = time.perf_counter_ns
 
 
 @dataclass(frozen=True)
@@ -111,18 +114,26 @@ class ControlLoop:
     supervisor : Supervisor
     dt_s : float
         Control period, s.
+    step : str
+        ``auto``, ``compiled`` or ``python``: which step runs the controller and the supervisor
+        (:mod:`acme_avc.compiled`; ``step_implementation`` says which one does).
     """
 
-    def __init__(self, controller, source, supervisor, dt_s):
+    def __init__(self, controller, source, supervisor, dt_s, step='python'):
         self.dt_s = float(dt_s)
         self.source = source
+        self.step_implementation = compiled.resolve(step)
+        controller, supervisor = compiled.compile_loop_parts(self.step_implementation, controller, supervisor)
         self.supervisor = supervisor
         self._lock = threading.Lock()
         self._controller = controller
         self._pending_controller = None
+        self._period = None
+        self._bind()
         self._periods = deque(maxlen=20000)
         self.overruns = 0
         self.steps = 0
+        self.control_ns = 0  # the last period's controller and supervisor (the step without the sensors and coil)
         self._idle = True
         self.gravity_axis_m_s2 = 0.0
         self._reset_window()
@@ -154,6 +165,8 @@ class ControlLoop:
         if hasattr(controller, 'set_gravity'):
             controller.set_gravity(self.gravity_axis_m_s2)
         controller.reset()
+        if self.step_implementation == 'compiled':
+            controller = compiled.compile_controller(controller)
         with self._lock:
             self._pending_controller = controller
 
@@ -162,26 +175,38 @@ class ControlLoop:
         """The controller in use."""
         return self._controller
 
+    def _bind(self):
+        # Both parts compiled: the period's control part is one C call (acme_avc.compiled), else Python.
+        idle = self._period_idle()
+        fused = isinstance(self._controller, compiled.CompiledController) and isinstance(
+            self.supervisor, compiled.CompiledSupervisor)
+        self._period = self._controller.period(self.supervisor, idle) if fused else None
+        self._idle = idle
+
+    def _period_idle(self):
+        if self._period is not None:
+            return self._controller.idle
+        return getattr(self, '_idle', True)
+
     # -- the loop ---------------------------------------------------------------------------------
     def step(self, overran=False):
         """One control period; ``overran``: the previous period missed its deadline (for the supervisor)."""
         with self._lock:
             if self._pending_controller is not None:
+                idle = self._period_idle()
                 self._controller, self._pending_controller = self._pending_controller, None
+                self._period = None
+                self._idle = idle
+                self._bind()
             src = self.source
             accel, stroke = src.read()
-            if self.supervisor.state in _IDLE:
-                self._idle = True
-                if hasattr(self._controller, 'observe'):
-                    self._controller.observe(accel, stroke)
-                command = 0.0
+            start = _clock()
+            if self._period is not None:
+                command = self._period(accel, stroke, src.at_stop, src.fresh, overran)
+                self.control_ns = _clock() - start
+                src.apply(command)
             else:
-                if self._idle:
-                    getattr(self._controller, 'engage', self._controller.reset)()
-                    self._idle = False
-                command = self._controller.step(accel, stroke)
-            gain = self.supervisor.update(accel, stroke, src.at_stop, src.fresh, overran)
-            src.apply(command * gain)
+                self._python_period(src, accel, stroke, start, overran)
             self._sum_sq += src.accel_m_s2 * src.accel_m_s2
             uncontrolled = src.accel_uncontrolled_m_s2
             self._sum_sq_uncontrolled += uncontrolled * uncontrolled
@@ -189,6 +214,22 @@ class ControlLoop:
             self._saturated |= src.force_saturated
             self._at_stop |= src.at_stop
             self.steps += 1
+
+    def _python_period(self, src, accel, stroke, start, overran):
+        """The control part of a period in Python: the reference, and the step for a controller C does not cover."""
+        if self.supervisor.state in _IDLE:
+            self._idle = True
+            if hasattr(self._controller, 'observe'):
+                self._controller.observe(accel, stroke)
+            command = 0.0
+        else:
+            if self._idle:
+                getattr(self._controller, 'engage', self._controller.reset)()
+                self._idle = False
+            command = self._controller.step(accel, stroke)
+        gain = self.supervisor.update(accel, stroke, src.at_stop, src.fresh, overran)
+        self.control_ns = _clock() - start
+        src.apply(command * gain)
 
     def run_sim(self, stop_event, real_time_factor=0.0):
         """Lockstep until ``stop_event``: free-running (0) or paced so sim time = factor x wall time."""
@@ -264,7 +305,7 @@ class ControlLoop:
 
     def spindle(self):
         """(frequency Hz, locked) of the controller's feedforward; (NaN, False) while idle (its tracker is not fed)."""
-        return (math.nan, False) if self._idle else spindle_state(self._controller)
+        return (math.nan, False) if self._period_idle() else spindle_state(self._controller)
 
     def snapshot(self):
         """Figures of the telemetry window since the previous snapshot (then starts a new window)."""
@@ -318,4 +359,4 @@ def build_sim_loop(settings, plant, controller, duration_s=None, source_type=Dam
     source = source_type(plant, sim_load(name, t, spindle_hz), settings.limits, settings.sensors, streamed=True)
     supervisor = Supervisor(settings.supervisor, settings.dt_s, engaged=False)
     controller.reset()
-    return ControlLoop(controller, source, supervisor, settings.dt_s)
+    return ControlLoop(controller, source, supervisor, settings.dt_s, values['step'])

@@ -18,6 +18,7 @@ import yaml
 
 from .actuator import H2W_NCM01_19_050_2I, VcaLimits
 from .closed_loop import CoupledPlant, UnstableLoopError, linear_loop
+from .compiled import resolve as resolve_step
 from .controllers import CONTROLLER_KINDS, build_controller
 from .feedforward_design import SecondaryPath, design_schedule
 from .plant_set import plant_set, plant_variants
@@ -32,6 +33,7 @@ __all__ = ['AvcSettings', 'DEFAULTS', 'load_settings', 'check_stability', 'build
 #: Every parameter with its default (flat, dotted names as ROS parameters).
 DEFAULTS = {
     'mode': 'sim',
+    'step': 'auto',
     'rate_hz': 5000.0,
     'telemetry_rate_hz': 50.0,
     'controller': 'velocity_fb_tone_ff',
@@ -138,6 +140,7 @@ class AvcSettings:
         v = self.values
         if v['mode'] not in _MODES:
             raise ValueError(f'mode: one of {_MODES} expected, got {v["mode"]!r}')
+        resolve_step(v['step'])
         if v['controller'] not in CONTROLLER_KINDS:
             raise ValueError(f'controller: one of {CONTROLLER_KINDS} expected, got {v["controller"]!r}')
         if v['spindle_source'] not in _SPINDLE_SOURCES:

@@ -27,7 +27,18 @@ from dataclasses import dataclass, fields
 import enum
 import math
 
-__all__ = ['SupervisorSettings', 'Supervisor', 'SupervisorState']
+__all__ = ['SupervisorSettings', 'Supervisor', 'SupervisorState', 'TRIP_REASONS']
+
+#: Each trip's reason text from (count, value, settings); the compiled supervisor latches the same.
+TRIP_REASONS = {
+    'stroke_at_stops': lambda count, value, s: f'stroke_at_stops: {count} end-stop hits within 1 s',
+    'loop_overruns': lambda count, value, s: f'loop_overruns: {count} missed deadlines within 1 s',
+    'sensor_stale': lambda count, value, s: f'sensor_stale: no new accelerometer value for {count} samples',
+    'accel_rms_limit': lambda count, value, s: (f'vibration_growing: nose RMS {value:.1f} m/s^2 above '
+                                                f'{s.accel_rms_limit_m_s2} m/s^2'),
+    'vibration_growing': lambda count, value, s: (f'vibration_growing: nose RMS grew {count} windows in a row '
+                                                  f'to {value:.2f} m/s^2'),
+}
 
 
 class SupervisorState(enum.Enum):
@@ -146,11 +157,11 @@ class Supervisor:
             if at_stop and not self._was_at_stop:
                 self._stop_hits[1] += 1
                 if sum(self._stop_hits) > s.stop_hits_per_s:
-                    self.trip(f'stroke_at_stops: {sum(self._stop_hits)} end-stop hits within 1 s')
+                    self.trip(TRIP_REASONS['stroke_at_stops'](sum(self._stop_hits), 0.0, s))
             if overrun:
                 self._overruns[1] += 1
                 if sum(self._overruns) > s.overruns_per_s:
-                    self.trip(f'loop_overruns: {sum(self._overruns)} missed deadlines within 1 s')
+                    self.trip(TRIP_REASONS['loop_overruns'](sum(self._overruns), 0.0, s))
         self._was_at_stop = at_stop
         self._tick += 1
         if self._tick >= self._second:  # two half-open one-second buckets: a sliding count over 1-2 s
@@ -164,7 +175,7 @@ class Supervisor:
         if not fresh or accel == self._last_accel:
             self._same += 1
             if self._same >= self.settings.stale_samples:
-                self.trip(f'sensor_stale: no new accelerometer value for {self._same} samples')
+                self.trip(TRIP_REASONS['sensor_stale'](self._same, 0.0, self.settings))
         else:
             self._same = 0
         self._last_accel = accel
@@ -178,11 +189,11 @@ class Supervisor:
         rms = math.sqrt(self._sum_sq / self._n)
         self._sum_sq, self._n = 0.0, 0
         if rms > s.accel_rms_limit_m_s2:
-            self.trip(f'vibration_growing: nose RMS {rms:.1f} m/s^2 above {s.accel_rms_limit_m_s2} m/s^2')
+            self.trip(TRIP_REASONS['accel_rms_limit'](0, rms, s))
         if self._prev_rms is not None and rms > s.growth_floor_m_s2 and rms > s.growth_ratio * self._prev_rms:
             self._growth += 1
             if self._growth >= s.growth_windows:
-                self.trip(f'vibration_growing: nose RMS grew {self._growth} windows in a row to {rms:.2f} m/s^2')
+                self.trip(TRIP_REASONS['vibration_growing'](self._growth, rms, s))
         else:
             self._growth = 0
         self._prev_rms = rms
