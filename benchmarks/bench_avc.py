@@ -1,6 +1,6 @@
 """Benchmark of the vibration control loop on this machine.
 
-Prints, for a person: each controller's cost per step (us), the closed-loop lockstep simulation's
+Prints, for a person: each controller's cost per step (us; Python and the compiled step), the closed-loop lockstep simulation's
 real-time factor at 10 kHz (the synthetic drilling case, 11 s), and the live real-time loop's
 achieved rate with jitter p50 / p99 / max and its overruns at 5 and 10 kHz; then ONE JSON line.
 
@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 
+from acme_avc import compiled
 from acme_avc.cases import thesis_cases
 from acme_avc.closed_loop import simulate
 from acme_avc.loop import build_sim_loop
@@ -42,11 +43,14 @@ def main():
     plant = build_plant(settings)
     controllers = build_controllers(settings, plant)
     print(f'machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} (others share it)')
-    print('controller cost per step (Python, one call):')
+    print(f'controller cost per step (one call; {compiled.describe("auto")}):')
+    print(f'  {"":<22}{"Python":>10}{"compiled":>10}')
     for kind, controller in controllers.items():
         cost = controller_cost_us(controller)
+        fast = controller_cost_us(compiled.compile_controller(controller)) if compiled.available() else float('nan')
         figures[f'{kind}_step_us'] = round(cost, 3)
-        print(f'  {kind:<22}{cost:8.2f} us')
+        figures[f'{kind}_compiled_step_us'] = round(fast, 3)
+        print(f'  {kind:<22}{cost:7.2f} us{fast:7.2f} us')
 
     case = next(c for c in thesis_cases() if c.name == 'drilling')
     t = case.time(plant.dt_s)
@@ -71,7 +75,8 @@ def main():
         figures.update({f'{key}_rate_hz': round(timing.rate_hz, 1), f'{key}_jitter_p50_us': round(1e6 * timing.jitter_p50_s, 2),
                         f'{key}_jitter_p99_us': round(1e6 * timing.jitter_p99_s, 2),
                         f'{key}_jitter_max_us': round(1e6 * timing.jitter_max_s, 1), f'{key}_overruns': timing.overruns})
-        print(f'live loop at {rate / 1000:.0f} kHz ({args.live_s:.1f} s, velocity_fb_tone_ff on the simulated damper): '
+        print(f'live loop at {rate / 1000:.0f} kHz ({args.live_s:.1f} s, velocity_fb_tone_ff on the simulated damper, '
+              f'{loop.step_implementation} step, in this process without real-time set-up): '
               f'achieved {timing.rate_hz:.0f} Hz, period jitter p50 {1e6 * timing.jitter_p50_s:.1f} us, '
               f'p99 {1e6 * timing.jitter_p99_s:.1f} us, max {1e6 * timing.jitter_max_s:.0f} us, '
               f'{timing.overruns} overruns of {timing.periods} periods')

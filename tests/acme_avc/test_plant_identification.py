@@ -104,15 +104,16 @@ def test_a_lost_period_cuts_the_record_and_the_periods_after_it_settle():
     follows[57] = False  # a lost period inside the 6th multisine period
     zeros = np.zeros(total)
     record = plant_id.ExcitationRecord(sample, zeros, zeros, zeros, zeros, follows, full)
+    # Periods laid end to end from each segment's start (any n contiguous samples are a period).
     starts, cut, settling = plant_id.usable_periods(record, n, settle_periods=1, settle_after_break=1)
-    assert starts.tolist() == [20, 30, 40, 70, 80, 90] and cut == 1 and settling == 2
+    assert starts.tolist() == [13, 23, 33, 43, 67, 77, 87] and cut == 1 and settling == 2
     # A break before the switch-on's settling is done: what it still owed is skipped after it.
     follows[15] = False
     starts, cut, settling = plant_id.usable_periods(record, n, settle_periods=2, settle_after_break=0)
-    assert starts.tolist() == [40, 60, 70, 80, 90] and cut == 2 and settling == 2
+    assert starts.tolist() == [25, 35, 45, 57, 67, 77, 87] and cut == 2 and settling == 2
     # The sample sequence jumping (records the reader lost) is a break too.
     record.sample = np.where(np.arange(total) >= 75, (sample + 3) % n, sample)
-    assert 70 not in plant_id.usable_periods(record, n, 2, 0)[0]
+    assert all(not start < 75 < start + n for start in plant_id.usable_periods(record, n, 2, 0)[0])
 
 
 def test_telemetry_records_after_an_overrun_or_a_gap_do_not_follow():

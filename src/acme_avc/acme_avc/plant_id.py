@@ -227,13 +227,19 @@ def usable_periods(record, n, settle_periods=2, settle_after_break=2):
     switch-on (the first record at full gain after none) or after a break (a lost period, or the
     sample sequence jumping, while at full gain); whole periods are skipped as settling:
     ``settle_periods`` after a switch-on, ``settle_after_break`` after a break (or what the
-    switch-on's settling still needed, if more).
+    switch-on's settling still needed, if more). A period is any ``n`` contiguous samples of a
+    segment, laid end to end from its start, not only those from the multisine's first sample:
+    the response to a periodic excitation is periodic, and a window shifted by k samples turns
+    every line of the reference and of both responses by the same phase, which their ratios and
+    the coherence do not see. So a segment between two breaks gives all the periods it holds (at 5
+    kHz on a VM that loses a period every few tenths of a second, the aligned periods were almost
+    never whole).
 
     Returns
     -------
     (starts, cut, settling)
-        Record indices of the usable periods' first samples; how many periods a break cut short;
-        how many whole periods were skipped settling.
+        Record indices of the usable periods' first samples; how many segments a break cut before
+        their last period was whole; how many whole periods were skipped settling.
     """
     sample = np.asarray(record.sample)
     valid = np.asarray(record.full, dtype=bool) & (sample >= 0)
@@ -249,9 +255,8 @@ def usable_periods(record, n, settle_periods=2, settle_after_break=2):
         stop = begin + 1
         while stop < len(sample) and valid[stop] and follows[stop]:
             stop += 1
-        zeros = begin + np.flatnonzero(sample[begin:stop] == 0)
-        whole = [int(z) for z in zeros if z + n <= stop]
-        if stop < len(sample) and after_break[stop] and zeros.size and zeros[-1] + n > stop:
+        whole = list(range(int(begin), int(stop) - n + 1, n))
+        if stop < len(sample) and after_break[stop] and (stop - begin) % n:
             cut += 1
         owed = settle_periods if switch_on[begin] else max(owed, settle_after_break)
         skip = min(owed, len(whole))
