@@ -1,5 +1,6 @@
 """The compiled step (acme_avc.compiled, C through cffi) against the Python reference: the same commands, gains and
 trips on recorded inputs; and the pure-Python step when the compiled module is absent."""
+import copy
 import os
 import subprocess
 import sys
@@ -60,9 +61,8 @@ def _overran(k):
     return k % 701 == 0  # a few missed deadlines for the supervisor to count
 
 
-def _record(settings, plant, kind, gravity):
+def _record(settings, plant, controller, gravity):
     """A closed-loop run of the Python step: its inputs, commands, final reason."""
-    controller = build_controllers(settings, plant, kinds=(kind,))[kind]
     loop = build_sim_loop(settings, plant, controller)
     assert loop.step_implementation == 'python'
     loop.source = recorder = _Recorder(loop.source)
@@ -74,8 +74,7 @@ def _record(settings, plant, kind, gravity):
     return recorder, loop
 
 
-def _replay(settings, plant, kind, gravity, inputs):
-    controller = build_controllers(settings, plant, kinds=(kind,))[kind]
+def _replay(settings, controller, gravity, inputs):
     replay = _Replay(inputs)
     loop = ControlLoop(controller, replay, Supervisor(settings.supervisor, settings.dt_s, engaged=False), settings.dt_s,
                        step='compiled')
@@ -101,8 +100,10 @@ def test_compiled_step_gives_the_python_commands_on_recorded_inputs(kind, case, 
                                       'tone_ff.design_set': design_set, 'spindle_frequency_hz': spindle_hz,
                                       'spindle_source': 'told' if told else 'estimated'})
     plant = build_plant(settings)
-    recorder, reference = _record(settings, plant, kind, gravity=0.4)
-    replay, loop = _replay(settings, plant, kind, 0.4, recorder.inputs)
+    controller = build_controllers(settings, plant, kinds=(kind,))[kind]
+    twin = copy.deepcopy(controller)  # the same controller, built once (the plant set's schedule takes long)
+    recorder, reference = _record(settings, plant, controller, gravity=0.4)
+    replay, loop = _replay(settings, twin, 0.4, recorder.inputs)
     assert type(loop.controller) is compiled.CompiledController
     assert type(loop.supervisor) is compiled.CompiledSupervisor
     np.testing.assert_array_equal(np.array(replay.commands), np.array(recorder.commands))

@@ -20,6 +20,7 @@ Which step runs (``step`` in config/avc.yaml): ``auto`` the compiled one when th
 else Python; ``compiled`` (refused if not built); ``python`` (the reference). :func:`describe` says
 which, and why; the node and the live loop log it.
 """
+import functools
 import math
 
 import numpy as np
@@ -130,6 +131,8 @@ class CompiledController:
             self._squares = ffi.new('double[]', reference._window_n)
             self._zeros = bytes(8 * reference._window_n)
             c.comp.squares = self._squares
+        if not composite:  # nothing to call back: the C function itself, one call less
+            self.step = functools.partial(lib.avc_controller_step, c)
         self._buffer = None
         self._tables = []  # the numpy arrays the C re-tune reads, kept alive
         if composite and type(self._tone.secondary_path) is SecondaryPath:

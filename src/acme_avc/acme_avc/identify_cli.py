@@ -15,8 +15,9 @@ ONE JSON line.
 (:class:`~acme_avc.live_loop.LiveLoop`: pinned core, SCHED_FIFO, the supervisor and the watchdog in
 force) at the loop's period, started and stopped through its command ring, and reads the record back
 from its telemetry ring: the same estimator, fit and design as in sim. A lost period (an overrun,
-a record the reader lost) cuts the record: the multisine period it falls in is not used, nor are
-the ``--settle-after-break`` periods after it; the run goes on until ``--periods`` whole periods are
+a record the reader lost) cuts the record into segments, each giving the whole periods it holds
+(any period's worth of contiguous samples: :func:`~acme_avc.plant_id.usable_periods`) but the
+``--settle-after-break`` first ones; the run goes on until ``--periods`` whole periods are
 in or ``--max-s`` has passed. A loop fault (the watchdog disabled the amplifier on a stall) ends a
 segment too: a new loop process continues, ``--restarts`` times at most; a supervisor trip ends the
 run. The loop's hardware is the simulated damper on ``--plant`` here (the
@@ -25,7 +26,7 @@ owner of the amplifier).
 
     acme-avc-identify                                  # the Appendix C stiffnesses, not in the design set
     acme-avc-identify --plant "corner x1y1" --out runs/avc
-    acme-avc-identify --live --rate-hz 2000 --period-s 0.5 --periods 8 --settle-after-break 0   # the stand-in
+    acme-avc-identify --live --rate-hz 5000 --period-s 0.5 --periods 4 --settle-after-break 0   # the stand-in
 """
 import json
 import math

@@ -21,8 +21,9 @@ the mass, the coil's lag and the sensors' latency cancel in the ratio. The coher
 measurement with the reference says where the estimate can be trusted.
 
 A lost period (a live loop that overran its deadline, a record the reader lost, the supervisor's
-gain off full) breaks the sample spacing: the record is cut there into contiguous segments, a
-multisine period that holds a break is not used, and in each segment the first periods are
+gain off full) breaks the sample spacing: the record is cut there into contiguous segments, each
+giving the whole periods it holds (any period's worth of contiguous samples, :func:`usable_periods`),
+a stretch that holds a break is not used, and in each segment the first periods are
 skipped as the structure's settling (``settle_periods`` at switch-on, ``settle_after_break`` after a
 break: on hardware the coil held its command a period too long, a glitch the lightly damped modes
 ring with for seconds).
