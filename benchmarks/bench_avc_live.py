@@ -182,8 +182,10 @@ def run(settings, run_s, background=None):
             segments[-1].append(loop.take())
             if loop.fault:
                 faults.append(loop.fault)
+                restarting = time.monotonic()
                 loop.restart()
                 loop.wait_running()
+                end += time.monotonic() - restarting  # the run judges periods, not the restart (minutes when loaded)
                 segments.append([])
             if background is not None:
                 background.keep_running()
