@@ -20,6 +20,7 @@ from acme_common.settings import Bounds, ParameterSpec, params_file_section
 
 from .actuator import H2W_NCM01_19_050_2I, VcaLimits
 from .closed_loop import CoupledPlant, UnstableLoopError, linear_loop
+from .compiled import STEPS, resolve as resolve_step
 from .controllers import CONTROLLER_KINDS, build_controller
 from .feedforward_design import SecondaryPath, design_schedule
 from .plant_set import plant_set, plant_variants
@@ -50,6 +51,8 @@ def _spec(name, default, description, low=None, high=None, source='', choices=()
 PARAMETERS = (
     _spec('mode', 'sim', 'sim: lockstep with the structural model; live: the real-time loop process.',
           choices=_MODES, start_only=True),
+    _spec('step', 'auto', 'Controller and supervisor per sample: compiled (C, built by `make env`), python (the '
+          'reference) or auto (compiled when built, else python).', choices=STEPS, start_only=True),
     _spec('rate_hz', 5000.0, 'Control loop rate, Hz.', 500.0, 50000.0, start_only=True),
     _spec('telemetry_rate_hz', 50.0, 'avc/telemetry and /diagnostics rate, Hz.', 1.0, 1000.0, start_only=True),
     _spec('controller', 'velocity_fb_tone_ff', 'The controller that runs.', choices=CONTROLLER_KINDS),
@@ -174,6 +177,7 @@ class AvcSettings:
         v = self.values
         for spec in PARAMETERS:
             spec.check(v[spec.name])
+        resolve_step(v['step'])
         band = v['spindle.band_hz']
         if len(band) != 2 or not band[0] < band[1]:
             raise ValueError(f'spindle.band_hz: [low, high] with 1 <= low < high <= 400 Hz expected, got {band!r}')
