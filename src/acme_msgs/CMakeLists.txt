@@ -18,6 +18,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Reachability.msg"
   "msg/ToolState.msg"
   "msg/VacuumState.msg"
+  "msg/CobotGrip.msg"
   "srv/BatchInverseKinematics.srv"
   "srv/ForwardKinematics.srv"
   "srv/InjectFault.srv"

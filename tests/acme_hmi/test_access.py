@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 from acme_hmi.access import AccessError, CommandLog, ControlDesk, UploadError, check_upload, sanitise_file_name
+from acme_hmi.pin import PinError, PinFile, PinThrottle
 from acme_hmi.programs import ProgramFolder, error_location, preview_job
 from acme_sequencer.settings import SequencerSettings
 from acme_sequencer.validation import JobRequest, MachineLimits
@@ -12,38 +13,183 @@ from acme_sequencer.validation import JobRequest, MachineLimits
 SAMPLES = Path(__file__).resolve().parents[2] / 'samples'
 
 
-def test_one_client_in_control_others_read_only_and_stop_all_from_anyone():
-    desk = ControlDesk('1234')
+class Clock:
+    """A clock the test steps (s)."""
+
+    def __init__(self):
+        self.now = 100.0
+
+    def __call__(self):
+        return self.now
+
+
+@pytest.fixture
+def pin_file(tmp_path):
+    pins = PinFile(tmp_path / 'secret' / 'hmi-pin.json')
+    pins.store('1234')
+    return pins
+
+
+@pytest.fixture
+def clock():
+    return Clock()
+
+
+def desk_of(pin_file, clock, **options):
+    return ControlDesk(pin_file, PinThrottle(options.pop('max_tries', 5), options.pop('throttle_s', 1.0),
+                                             options.pop('lockout_s', 60.0)), clock=clock, **options)
+
+
+def test_one_client_in_control_others_read_only_and_stop_all_from_anyone(pin_file, clock):
+    desk = desk_of(pin_file, clock)
     desk.connect('a', 'tablet')
     desk.connect('b', 'pi')
     with pytest.raises(AccessError, match='take control first'):
         desk.check('a', 'start')
     desk.check('a', 'stop_all')                          # a stop is never locked out
-    assert desk.take_control('a') is None
+    assert desk.take_control('a') == (True, 'in control')
     desk.check('a', 'start')
     with pytest.raises(AccessError, match='tablet is in control'):
         desk.check('b', 'start')
     desk.check('b', 'stop_all')
-    assert desk.take_control('b') == 'a'                 # the panel at the machine can always take over
-    assert desk.view('a') == {'role': 'operator', 'in_control': False, 'controller': 'pi', 'clients': 2}
-    desk.disconnect('b')                                 # the last connection of the holder hands control back
-    assert desk.view('a')['controller'] is None
+    desk.disconnect('a')                                 # the last connection of the holder hands control back
+    assert desk.view('b')['controller'] is None
 
 
-def test_jog_and_settings_need_the_engineer_pin():
-    desk = ControlDesk('1234')
+def test_taking_control_asks_the_holder_who_hands_over_or_keeps_it(pin_file, clock):
+    desk = desk_of(pin_file, clock, takeover_timeout_s=10.0)
+    desk.connect('a', 'tablet')
+    desk.connect('b', 'pi')
+    desk.take_control('a')
+    granted, message = desk.take_control('b')
+    assert not granted and 'tablet is asked' in message and desk.view('a')['in_control']
+    assert desk.view('a')['asked_by'] == 'pi' and desk.view('b')['waiting_for'] == 'tablet'
+    assert desk.answer_request('a', hand_over=False) == 'control kept; pi was told'
+    assert desk.view('a')['in_control'] and desk.view('b')['notice'] == 'tablet keeps control'
+    with pytest.raises(AccessError, match='no request'):
+        desk.answer_request('b', True)                   # only the holder answers, and only a request
+    desk.take_control('b')
+    assert desk.answer_request('a', hand_over=True) == 'control handed over to pi'
+    assert desk.view('b')['in_control'] and not desk.view('a')['in_control']
+    assert any('control taken over from tablet' in what for _, what in desk.events)
+
+
+def test_an_unanswered_request_passes_control_after_the_timeout(pin_file, clock):
+    desk = desk_of(pin_file, clock, takeover_timeout_s=10.0)
+    desk.connect('a', 'tablet')
+    desk.connect('b', 'pi')
+    desk.take_control('a')
+    desk.take_control('b')
+    clock.now += 9.9
+    assert desk.view('a')['in_control'] and desk.view('b')['request_left_s'] == pytest.approx(0.1)
+    clock.now += 0.2
+    assert desk.view('b')['in_control'] and desk.view('a')['asked_by'] is None
+    assert 'no answer within 10 s' in desk.events[-1][1]
+
+
+def test_a_holder_that_left_hands_over_at_once(pin_file, clock):
+    desk = desk_of(pin_file, clock)
+    desk.connect('a', 'tablet')
+    desk.connect('b', 'pi')
+    desk.take_control('a')
+    desk.take_control('b')
+    desk.disconnect('a')
+    assert desk.view('b')['in_control']
+
+
+def test_jog_and_settings_need_the_engineer_pin(pin_file, clock):
+    desk = desk_of(pin_file, clock)
     desk.connect('a')
     desk.take_control('a')
     with pytest.raises(AccessError, match='engineer only'):
         desk.check('a', 'jog_start')
     with pytest.raises(AccessError, match='wrong engineer PIN'):
         desk.login('a', '0000')
+    clock.now += 1.0
     desk.login('a', '1234')
     desk.check('a', 'jog_start')
     desk.check('a', 'settings')
     desk.logout('a')
     with pytest.raises(AccessError):
         desk.check('a', 'settings')
+
+
+def test_the_engineer_role_ends_after_the_idle_time(pin_file, clock):
+    desk = desk_of(pin_file, clock, engineer_idle_s=60.0)
+    desk.connect('a')
+    desk.take_control('a')
+    desk.login('a', '1234')
+    clock.now += 59.0
+    desk.check('a', 'jog_start')                       # a command is activity: the idle time starts again
+    clock.now += 59.0
+    assert desk.view('a')['role'] == 'engineer'
+    clock.now += 2.0
+    assert desk.view('a')['role'] == 'operator'
+    with pytest.raises(AccessError, match='engineer only'):
+        desk.check('a', 'jog_start')
+
+
+def test_an_idle_engineer_is_told_the_session_ended(pin_file, clock):
+    desk = desk_of(pin_file, clock, engineer_idle_s=60.0)
+    desk.connect('a')
+    desk.take_control('a')
+    desk.login('a', '1234')
+    clock.now += 61.0
+    with pytest.raises(AccessError, match='engineer session ended after 60 s idle'):
+        desk.check('a', 'settings')
+
+
+def test_wrong_pins_are_throttled_then_locked_out_for_every_client(pin_file, clock):
+    desk = desk_of(pin_file, clock, max_tries=3, throttle_s=1.0, lockout_s=60.0)
+    for client in ('a', 'b'):
+        desk.connect(client)
+    with pytest.raises(AccessError, match='wrong engineer PIN$'):
+        desk.login('a', '0000')
+    with pytest.raises(AccessError, match='next try in 1.0 s'):
+        desk.login('b', '1234')                          # another client gets no fresh tries
+    clock.now += 1.0
+    with pytest.raises(AccessError, match='wrong engineer PIN$'):
+        desk.login('b', '1111')
+    clock.now += 1.5
+    with pytest.raises(AccessError, match='next try in 0.5 s'):   # the wait doubles
+        desk.login('a', '1234')
+    clock.now += 0.5
+    with pytest.raises(AccessError, match=r'wrong engineer PIN \(logins locked for 60 s\)'):
+        desk.login('a', '2222')
+    with pytest.raises(AccessError, match='locked for 60 s more after 3 wrong PINs'):
+        desk.login('a', '1234')                          # the right PIN too, while locked
+    clock.now += 60.0
+    desk.login('a', '1234')
+    assert desk.view('a')['role'] == 'engineer'
+
+
+def test_no_pin_ships_and_the_engineer_screens_stay_locked_until_one_is_set(tmp_path, clock):
+    pins = PinFile(tmp_path / 'hmi-pin.json')
+    desk = desk_of(pins, clock)
+    desk.connect('a')
+    assert desk.view('a')['pin_set'] is False
+    with pytest.raises(AccessError, match='no engineer PIN set .*acme-hmi --set-pin'):
+        desk.login('a', '2468')
+    pins.store('97531')
+    desk.login('a', '97531')
+    assert desk.view('a')['pin_set'] and desk.view('a')['role'] == 'engineer'
+
+
+def test_the_pin_file_holds_a_salted_scrypt_hash_only(tmp_path):
+    pins = PinFile(tmp_path / 'a' / 'pin.json')
+    pins.store('4711')
+    record = json.loads(pins.path.read_text())
+    assert record['kdf'] == 'scrypt' and len(bytes.fromhex(record['salt'])) == 16 and '4711' not in pins.path.read_text()
+    assert pins.path.stat().st_mode & 0o777 == 0o600
+    assert pins.matches('4711') and not pins.matches('4712')
+    salt = record['salt']
+    pins.store('4711')
+    assert json.loads(pins.path.read_text())['salt'] != salt          # a fresh salt each time
+    with pytest.raises(PinError, match='4 to 32 printable characters'):
+        pins.store('12')
+    pins.path.write_text('{"kdf": "md5"}')
+    with pytest.raises(PinError, match='not a PIN file written by acme-hmi --set-pin'):
+        pins.matches('4711')
 
 
 def test_command_log_records_who_when_and_the_answer(tmp_path):
@@ -55,6 +201,13 @@ def test_command_log_records_who_when_and_the_answer(tmp_path):
     assert [e['command'] for e in lines] == ['start', 'jog_start', 'stop_all']     # the file keeps all
     assert lines[0]['who'] == 'pi' and lines[0]['args'] == {'panel_id': 'P1'} and lines[0]['utc'].endswith('Z')
     assert [e['command'] for e in log.recent()] == ['stop_all', 'jog_start']      # memory keeps the last ones
+
+
+def test_a_command_log_that_cannot_be_written_keeps_the_entry_and_says_why():
+    log = CommandLog('/dev/full')                        # every write: ENOSPC, as on a full disk
+    entry = log.record('pi', 'operator', 'home', True, 'homed')
+    assert entry['message'] == 'homed' and 'No space left on device' in entry['log_error']
+    assert log.recent()[0]['command'] == 'home'
 
 
 @pytest.mark.parametrize('name, expected', [

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from acme_sequencer.cell import GraphProcesses
+from acme_sequencer.cobot_grip import GripPublisher
 from acme_sequencer.journal import HoleJournal
 from acme_sequencer.poses import load_poses
 from acme_sequencer.sequence import Outcome
@@ -122,11 +123,12 @@ def test_dry_run_prints_the_order_and_the_cycle_estimate(tmp_path):
     assert 5.0 < per_hole <= 8.0
 
 
-def test_the_drill_command_runs_a_job_and_writes_its_report(graph, tmp_path):
+def test_the_drill_command_runs_a_job_and_writes_its_report(graph, client, tmp_path):
     poses = tmp_path / 'two.txt'
     poses.write_text(f'# {uuid.uuid4().hex}\n' + '\n'.join(
         line for line in (SAMPLES / 'grid_5x10.txt').read_text().splitlines() if line.startswith(('R4C01 ', 'R4C02 '))) + '\n')
     env = dict(os.environ, ACME_JOURNAL_DIR=str(tmp_path / 'unused'))
+    GripPublisher(client.drill_client.node, 'test cobot').publish(True)    # --release needs the cobot's grip
     started = time.monotonic()
     done = subprocess.run([sys.executable, '-m', 'acme_sequencer.drill_cli', '--poses', str(poses), '--yes',
                            '--namespace', graph.namespace, '--drill-time', '3', '--report-dir', str(tmp_path / 'r'),

@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from acme_msgs.msg import CellHandshake
+from acme_sequencer.cobot_grip import GripPublisher
 from acme_sequencer.journal import HoleJournal, Resume
 from acme_sequencer.planning import ActuatorSpeeds
 from acme_sequencer.poses import HolePose, load_poses
@@ -64,6 +65,10 @@ def test_a_small_job_drills_every_hole_once_with_the_handshake(graph, client):
     decisions = HoleJournal(graph.journal_dir, job).resume_decisions(
         [(h.hole_id, (*h.position_m, h.tilt_a_rad, h.tilt_b_rad)) for h in holes])
     assert {d for d, _ in decisions.values()} == {Resume.SKIP_DRILLED}
+    # Vacuum off only once the cell says the cobot holds ACME (its latched cobot_grip).
+    ok, message = client.drill_client.release()
+    assert not ok and 'no cobot_grip report from the cell' in message
+    GripPublisher(client.drill_client.node, 'test cobot').publish(True)
     assert client.drill_client.release()[0]
     assert client.wait_for(lambda: client.handshakes and client.handshakes[-1][0] == CellHandshake.RELEASED)
 

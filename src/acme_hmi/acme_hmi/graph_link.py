@@ -56,6 +56,7 @@ class GraphLink:
     """
 
     def __init__(self, namespace, limits, report_dir, stale_after_s=1.0, context=None):
+        from rcl_interfaces.srv import GetParameters
         from rclpy.action import ActionClient
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
         from sensor_msgs.msg import JointState
@@ -83,6 +84,8 @@ class GraphLink:
         node.create_subscription(AvcTelemetry, 'avc/telemetry', self._sources['avc'].set, 10)
         node.create_subscription(CellHandshake, 'cell_handshake', self._sources['handshake'].set, latched)
         self._trigger_type = Trigger
+        self._parameters_type = GetParameters
+        self._sequencer_parameters = node.create_client(GetParameters, 'sequencer/get_parameters')
         self._stop_all = node.create_client(Trigger, 'stop_all')
         self._home = node.create_client(Trigger, 'home')
         self._move_type = MoveTo
@@ -194,11 +197,27 @@ class GraphLink:
         self.drill_client.cancel()
         return True, 'cancel sent: the sequencer turns the drill off, retracts Z and records the hole'
 
+    def journal_dir(self, timeout_s=2.0):
+        """The sequencer's ``journal_dir`` parameter (where its jobs' journals are), or None when it does not answer.
+
+        A relative folder is the sequencer's working directory's: the panel reads the journals where they are
+        when both run on one machine from one directory (as ``acme-cell --hmi`` starts them).
+        """
+        client = self._sequencer_parameters
+        if not client.wait_for_service(timeout_sec=timeout_s):
+            return None
+        done = threading.Event()
+        future = client.call_async(self._parameters_type.Request(names=['journal_dir']))
+        future.add_done_callback(lambda _: done.set())
+        if not done.wait(timeout_s) or future.result() is None or not future.result().values:
+            return None
+        return future.result().values[0].string_value or None
+
     def start_job(self, preview, panel_id, request, operator, resume=False):
         """Send a checked program (a :class:`~acme_hmi.programs.JobPreview`) as the job of panel ``panel_id``.
 
-        The job id is ``<program>--<panel>`` as acme-drill names it (a new one per start without a panel
-        id); ``resume`` continues that panel's unfinished job. The run goes on in a thread.
+        The job id is ``<program>--<panel>`` as acme-drill names it; ``resume`` continues that panel's
+        unfinished job. The run goes on in a thread.
         """
         from acme_sequencer.drill_cli import job_id_for
         if self.job.running:

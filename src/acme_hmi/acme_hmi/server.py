@@ -4,13 +4,19 @@
 - ``/ws?client=ID&name=NAME``: one WebSocket per tab. The server pushes the machine state at
   ``push_rate_hz``, the hole list, the job preview and the command log when they change, and answers
   the tab's commands (``{"type": "command", "id", "command", "args"}`` -> ``{"type": "reply", ...}``).
-  A jog runs while the tab keeps sending ``jog_alive``; silence for ``jog_deadman_s``, a closed
-  socket or a ``jog_stop`` ends it.
+  ``stop_all`` runs on a thread of its own, never queued behind a command that blocks (``home`` waits
+  up to 60 s for the machine). A jog runs while the tab keeps sending ``jog_alive``; silence for
+  ``jog_deadman_s``, a closed socket or a ``jog_stop`` ends it.
 - ``PUT /api/upload?client=ID&name=FILE``: a poses file as the raw body (capped, text only, name
   sanitised), stored in the uploads folder and previewed.
 - ``GET /api/reports`` and ``/reports/FILE``: the History screen's run reports.
-- With an access token (``--host`` for the cell network), every request needs it: ``?token=`` once
-  (the page then keeps it in a same-site cookie) or the ``X-ACME-Token`` header.
+
+Every request, HTTP or WebSocket, passes :class:`RequestGate`: ``Host``, ``Origin`` and
+``Sec-Fetch-Site`` checked against the served addresses (:mod:`acme_hmi.origins`), and the access
+token, fresh at each start, required from every client (localhost too). The address ``acme-hmi``
+prints carries it once (``/?token=...``): that first load answers with a redirect to ``/`` that sets
+it as an HttpOnly, SameSite=Strict cookie, so it leaves the address bar and the page's scripts never
+see it. Other programs may send it as the ``X-ACME-Token`` header.
 """
 import asyncio
 import hmac
@@ -18,6 +24,7 @@ import json
 import math
 import re
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from http.cookies import SimpleCookie
 from pathlib import Path
@@ -31,12 +38,14 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocketDisconnect
 
 from .access import AccessError, UploadError
+from .origins import request_refusal
 
-__all__ = ['PanelConfig', 'create_app']
+__all__ = ['PanelConfig', 'RequestGate', 'create_app']
 
 STATIC_DIR = Path(__file__).resolve().parent / 'static'
-_TOKEN_COOKIE = 'acme_hmi_token'
 _REPORT_NAME = re.compile(r'^[A-Za-z0-9_.:\-]+-(holes\.csv|trace\.csv|trace\.png|job\.json)$')
+#: Commands that block a thread for long (home: up to 60 s) share this many threads; stop_all has its own.
+_COMMAND_THREADS = 8
 
 
 @dataclass
@@ -45,34 +54,64 @@ class PanelConfig:
 
     push_rate_hz: float = 15.0
     jog_deadman_s: float = 0.5
-    token: str = ''
     default_speed_scale: float = 0.25
 
 
-class TokenGate:
-    """ASGI middleware: with a token set, HTTP and WebSocket requests without it get 403."""
+class RequestGate:
+    """ASGI middleware: every HTTP request and WebSocket from the panel's own page, with the access token.
 
-    def __init__(self, app, token):
-        self.app = app
-        self.token = token.encode()
+    Parameters
+    ----------
+    app : ASGI application
+    token : str
+        This start's access token (never empty).
+    served : acme_hmi.origins.ServedAddresses
+    """
+
+    def __init__(self, app, token, served):
+        if len(token) < 16:
+            raise ValueError('access token: expected at least 16 characters')
+        self.app, self.token, self.served = app, token, served
+        self.cookie_name = f'acme_hmi_{served.port}'     # cookies do not tell ports apart: one per panel
 
     async def __call__(self, scope, receive, send):
-        if scope['type'] not in ('http', 'websocket') or not self.token or self._allowed(scope):
+        if scope['type'] not in ('http', 'websocket'):
+            return await self.app(scope, receive, send)
+        headers = {k.decode('latin-1').lower(): v.decode('latin-1') for k, v in scope.get('headers', [])}
+        refusal = request_refusal(self.served, headers)
+        if refusal is None and not self._has_token(headers):
+            if scope['type'] == 'http' and scope['path'] == '/' and self._token_in_query(scope):
+                return await self._move_token_to_cookie(scope, receive, send)
+            refusal = 'access token required: open the address acme-hmi printed at its start'
+        if refusal is None:
             return await self.app(scope, receive, send)
         if scope['type'] == 'websocket':
-            await send({'type': 'websocket.close', 'code': 4403})
+            await send({'type': 'websocket.close', 'code': 4403, 'reason': refusal[:120]})
             return
-        response = PlainTextResponse('access token required (open the URL the panel printed)', status_code=403)
-        await response(scope, receive, send)
+        await PlainTextResponse(refusal, status_code=403)(scope, receive, send)
 
-    def _allowed(self, scope):
-        headers = {k.decode('latin-1').lower(): v.decode('latin-1') for k, v in scope.get('headers', [])}
-        offered = [headers.get('x-acme-token', '')]
-        offered += parse_qs(scope.get('query_string', b'').decode()).get('token', [])
-        cookie = SimpleCookie(headers.get('cookie', ''))
-        if _TOKEN_COOKIE in cookie:
-            offered.append(cookie[_TOKEN_COOKIE].value)
-        return any(hmac.compare_digest(value.encode(), self.token) for value in offered if value)
+    def _matches(self, offered):
+        return bool(offered) and hmac.compare_digest(offered.encode(), self.token.encode())
+
+    def _has_token(self, headers):
+        cookie = SimpleCookie()
+        try:
+            cookie.load(headers.get('cookie', ''))
+        except Exception:          # a malformed cookie header is no token
+            cookie = {}
+        offered = cookie[self.cookie_name].value if self.cookie_name in cookie else ''
+        return self._matches(headers.get('x-acme-token', '')) or self._matches(offered)
+
+    def _token_in_query(self, scope):
+        return any(self._matches(value) for value in
+                   parse_qs(scope.get('query_string', b'').decode('latin-1')).get('token', []))
+
+    async def _move_token_to_cookie(self, scope, receive, send):
+        response = RedirectResponse('/', status_code=303, headers={'Cache-Control': 'no-store',
+                                                                   'Referrer-Policy': 'no-referrer'})
+        response.set_cookie(self.cookie_name, self.token, httponly=True, samesite='strict',
+                            secure=self.served.scheme == 'https', path='/')
+        await response(scope, receive, send)
 
 
 class Panel:
@@ -80,6 +119,7 @@ class Panel:
 
     def __init__(self, link, desk, log, programs, settings, limits, config):
         self.link, self.desk, self.log, self.programs = link, desk, log, programs
+        self.logger = link.node.get_logger()
         self.settings, self.limits, self.config = settings, limits, config
         self.preview = None
         self.preview_version = 0
@@ -90,30 +130,52 @@ class Panel:
     # --- commands -----------------------------------------------------------------------------------------
 
     def run_command(self, client_id, connection, command, args):
-        """Check access, run, log; returns (ok, message). Runs in a worker thread (commands may block)."""
-        who, role = self.desk.name(client_id), self.desk.view(client_id)['role']
+        """Check access, run, log; returns (ok, message, data). Runs in a worker thread (commands may block).
+
+        ``data``: what the page needs beyond the message (e.g. the unfinished job a Start ran into).
+        """
+        who, role = self.desk.label(client_id), self.desk.role(client_id)
+        data = {}
         try:
             self.desk.check(client_id, command)
             handler = getattr(self, f'_do_{command}', None)
             if handler is None:
                 raise AccessError(f'unknown command {command!r}')
-            ok, message = handler(client_id, connection, **args)
+            ok, message, *rest = handler(client_id, connection, **args)
+            data = rest[0] if rest else {}
         except (AccessError, UploadError, TypeError, ValueError) as error:
             ok, message = False, str(error)
+        self._record_desk_events()
+        if command == 'login' and not ok:
+            self.logger.warning(f'engineer login refused for {who}: {message}')
         if command != 'jog_alive':
             shown = {k: v for k, v in args.items() if k != 'pin'}
-            self.log.record(who, role, command, ok, message, shown)
-        return ok, message
+            message = self.record(who, role, command, ok, message, shown)
+        return ok, message, data
+
+    def record(self, who, role, command, ok, message, args=None):
+        """Log a command; a failed write is said in the returned message (the command's answer is kept)."""
+        entry = self.log.record(who, role, command, ok, message, args)
+        if 'log_error' in entry:
+            self.logger.error(f'command log: {entry["log_error"]} ({command} by {who}: {message})')
+            return f'{message} [command log not written: {entry["log_error"]}]'
+        return message
+
+    def _record_desk_events(self):
+        """Take-overs and role expiries the desk decided by itself, into the command log."""
+        while self.desk.events:
+            who, what = self.desk.events.popleft()
+            self.record(who, 'desk', 'access', True, what)
 
     def _do_stop_all(self, client_id, connection):
         self.jog_owner = None
         return self.link.stop_all()
 
     def _do_take_control(self, client_id, connection):
-        previous = self.desk.take_control(client_id)
-        if previous and previous != client_id:
-            return True, f'control taken over from {self.desk.name(previous)}'
-        return True, 'in control'
+        return self.desk.take_control(client_id)
+
+    def _do_answer_control(self, client_id, connection, hand_over=False):
+        return True, self.desk.answer_request(client_id, bool(hand_over))
 
     def _do_release_control(self, client_id, connection):
         self.desk.release_control(client_id)
@@ -160,13 +222,28 @@ class Panel:
         return True, message
 
     def _do_start(self, client_id, connection, panel_id='', resume=False):
+        """Start (or resume) the job of the chosen program on panel ``panel_id`` (typed or scanned; required).
+
+        A Start is refused while that program and panel have an unfinished job in the sequencer's journal
+        (:func:`acme_sequencer.job_start.check_new_job`): the reply names it and the page offers Resume.
+        """
+        from acme_sequencer.job_start import UnfinishedJobError, check_new_job
         from acme_sequencer.journal import job_id_from_text
         if self.preview is None:
             return False, 'choose a program first'
-        panel_id = job_id_from_text(panel_id.strip()) if panel_id.strip() else ''
-        if resume and not panel_id:
-            return False, 'resume: enter the panel id of the job to continue'
-        return self.link.start_job(self.preview, panel_id, self.job_request(), self.desk.name(client_id), bool(resume))
+        if not str(panel_id).strip():
+            return False, 'enter or scan the panel id first: each panel drilled is a job of its own'
+        panel_id = job_id_from_text(str(panel_id).strip())
+        if not resume:
+            journal_dir = self.link.journal_dir()
+            if journal_dir is None:
+                return False, 'the sequencer does not say where its journal is: Start refused (is it running?)'
+            try:
+                check_new_job(journal_dir, self.preview.program, panel_id)
+            except UnfinishedJobError as error:
+                return False, str(error), {'unfinished_job': error.job.job_id, 'panel_id': panel_id}
+        return self.link.start_job(self.preview, panel_id, self.job_request(), self.desk.label(client_id),
+                                   bool(resume))
 
     def _do_confirm_placement(self, client_id, connection):
         return self.link.confirm_placement()
@@ -174,7 +251,10 @@ class Panel:
     def _do_cancel(self, client_id, connection):
         return self.link.cancel()
 
-    def _do_release(self, client_id, connection):
+    def _do_release(self, client_id, connection, confirmed=False):
+        # The page asks first; the sequencer decides (no job running, the cobot's gripper closed).
+        if confirmed is not True:
+            return False, 'release: confirm first (vacuum off: ACME must be held by the cobot)'
         return self.link.release()
 
     def _do_home(self, client_id, connection):
@@ -205,30 +285,34 @@ class Panel:
             self.jog_owner = None
             ok, message = self.link.jog_stop()
             reason = 'connection closed' if closed else f'no jog_alive for {self.config.jog_deadman_s:g} s'
-            self.log.record('server', 'dead-man', 'jog_stop', ok, f'{reason}: {message}')
+            self.record('server', 'dead-man', 'jog_stop', ok, f'{reason}: {message}')
 
 
-def create_app(link, desk, log, programs, settings, limits, config):
-    """The Starlette application of the panel (see the module docstring)."""
+def create_app(link, desk, log, programs, settings, limits, config, token, served):
+    """The Starlette application of the panel behind its :class:`RequestGate` (see the module docstring).
+
+    ``token``: this start's access token; ``served``: the :class:`acme_hmi.origins.ServedAddresses`.
+    """
     panel = Panel(link, desk, log, programs, settings, limits, config)
-    logger = link.node.get_logger()
+    logger = panel.logger
     connections = iter(range(1, 1 << 62))
+    # STOP's own thread: never queued behind commands that block (they share a limited pool).
+    stop_thread = ThreadPoolExecutor(max_workers=2, thread_name_prefix='hmi-stop')
+    command_threads = anyio.CapacityLimiter(_COMMAND_THREADS)
 
     async def index(request):
-        response = FileResponse(STATIC_DIR / 'index.html', headers={'Cache-Control': 'no-cache'})
-        token = request.query_params.get('token')
-        if token:
-            response.set_cookie(_TOKEN_COOKIE, token, httponly=True, samesite='strict')
-        return response
+        return FileResponse(STATIC_DIR / 'index.html', headers={'Cache-Control': 'no-cache',
+                                                                 'Referrer-Policy': 'no-referrer'})
 
     async def websocket(ws):
         client_id = ws.query_params.get('client', '')[:64]
-        if not client_id:
+        if len(client_id) < 16:         # the tab's random id is its session: a guessable one is refused
             await ws.close(code=4400)
             return
         await ws.accept()
         connection = next(connections)
-        desk.connect(client_id, ws.query_params.get('name', '')[:32])
+        address = ws.client.host if ws.client else ''
+        desk.connect(client_id, ws.query_params.get('name', '')[:32], address)
         sent = {'holes': -1, 'preview': -1, 'log': -1}
 
         async def push():
@@ -244,8 +328,10 @@ def create_app(link, desk, log, programs, settings, limits, config):
             while True:
                 started = time.monotonic()
                 panel.jog_watchdog(connection)
+                access = desk.view(client_id)
+                panel._record_desk_events()          # a take-over its timeout decided
                 state = link.snapshot()
-                state.update(type='state', access=desk.view(client_id), options=panel.job_options,
+                state.update(type='state', access=access, options=panel.job_options,
                              programs=programs.names(), server_time=time.time())
                 await ws.send_text(_json(state))
                 if link.job.version != sent['holes']:
@@ -261,11 +347,16 @@ def create_app(link, desk, log, programs, settings, limits, config):
                 await asyncio.sleep(max(period - (time.monotonic() - started), 0.005))
 
         async def answer(message):
-            ok, text = await anyio.to_thread.run_sync(
-                panel.run_command, client_id, connection, str(message.get('command', '')),
-                dict(message.get('args') or {}))
-            if message.get('command') != 'jog_alive':
-                await ws.send_text(_json({'type': 'reply', 'id': message.get('id'), 'ok': ok, 'message': text}))
+            command, args = str(message.get('command', '')), dict(message.get('args') or {})
+            if command == 'stop_all':
+                ok, text, data = await asyncio.get_running_loop().run_in_executor(
+                    stop_thread, panel.run_command, client_id, connection, command, args)
+            else:
+                ok, text, data = await anyio.to_thread.run_sync(
+                    panel.run_command, client_id, connection, command, args, limiter=command_threads)
+            if command != 'jog_alive':
+                await ws.send_text(_json({'type': 'reply', 'id': message.get('id'), 'command': command, 'ok': ok,
+                                          'message': text, 'data': data}))
 
         pusher = asyncio.create_task(push())
         tasks = set()
@@ -289,12 +380,12 @@ def create_app(link, desk, log, programs, settings, limits, config):
             data = await _read_capped(request, programs.max_bytes)
             name = programs.store(request.query_params.get('name', ''), data)
         except (AccessError, UploadError) as error:
-            log.record(desk.name(client_id), desk.view(client_id)['role'], 'upload', False, str(error))
-            return JSONResponse({'ok': False, 'message': str(error)}, status_code=400)
+            message = panel.record(desk.label(client_id), desk.role(client_id), 'upload', False, str(error))
+            return JSONResponse({'ok': False, 'message': message}, status_code=400)
         preview = await anyio.to_thread.run_sync(programs.preview, name, settings, limits, panel.job_request())
         panel.set_preview(preview)
-        message = panel._preview_summary()
-        log.record(desk.name(client_id), desk.view(client_id)['role'], 'upload', True, message, {'name': name})
+        message = panel.record(desk.label(client_id), desk.role(client_id), 'upload', True, panel._preview_summary(),
+                               {'name': name})
         return JSONResponse({'ok': preview.ok, 'message': message, 'name': name})
 
     async def reports(request):
@@ -315,7 +406,7 @@ def create_app(link, desk, log, programs, settings, limits, config):
               Route('/reports/{name}', report_file), Mount('/static', StaticFiles(directory=STATIC_DIR), name='static')]
     app = Starlette(routes=routes)
     app.state.panel = panel
-    return TokenGate(app, config.token)
+    return RequestGate(app, token, served)
 
 
 def _json(value):

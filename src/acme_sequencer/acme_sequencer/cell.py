@@ -144,7 +144,7 @@ class GraphProcesses:
             self.processes['hmi'] = process
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline and process.poll() is None:
-            match = re.search(r' at (http://\S+)', log_path.read_text(errors='replace')[start:])
+            match = re.search(r' at (https?://\S+)', log_path.read_text(errors='replace')[start:])
             if match:
                 return match[1]
             time.sleep(0.1)
@@ -221,18 +221,25 @@ class GraphProcesses:
 class CellSimulator:
     """A stand-in for the cobot program / cell PLC: answers the sequencer's cell_handshake.
 
-    READY_FOR_PLACEMENT -> (the cobot places ACME) -> confirm_placement; DONE -> (the cobot grips)
-    release (vacuum off), at once with ``release=True``, else when :meth:`release_vacuum` is called.
+    READY_FOR_PLACEMENT -> (the cobot places ACME) -> confirm_placement (unless ``confirm=False``: the
+    operator's panel confirms); ATTACHED -> the gripper opens; DONE or FAULT -> the cobot grips ACME
+    again, then release (vacuum off), at once with ``release=True``, else when :meth:`release_vacuum`
+    is called. The gripper's state goes out on ``cobot_grip`` (the sequencer releases only when closed).
     """
 
-    def __init__(self, client, release=True, log=print):
+    def __init__(self, client, release=True, log=print, confirm=True):
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
         from acme_msgs.msg import CellHandshake
 
+        from .cobot_grip import GripPublisher
+
         self._client = client
         self._release = release
+        self._confirm_placement = confirm
         self._log = log
+        self.grip = GripPublisher(client.node, 'simulated cobot')
+        self.grip.publish(True)          # the cobot holds ACME until it is attached to the panel
         self._names = {v: k for k, v in vars(CellHandshake).items() if k.isupper() and isinstance(v, int)}
         self.states = []
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -245,10 +252,14 @@ class CellSimulator:
         name = self._names.get(msg.state, str(msg.state))
         self.states.append(name)
         self._log(f'[cell] handshake {name}{": " + msg.detail if msg.detail else ""}')
-        if msg.state == CellHandshake.READY_FOR_PLACEMENT:
+        if msg.state == CellHandshake.READY_FOR_PLACEMENT and self._confirm_placement:
             threading.Thread(target=self._confirm, daemon=True).start()
-        elif msg.state == CellHandshake.DONE and self._release:
-            threading.Thread(target=self.release_vacuum, daemon=True).start()
+        elif msg.state == CellHandshake.ATTACHED:
+            self.grip.publish(False)     # the cobot lets go (compliant): ACME holds by vacuum
+        elif msg.state in (CellHandshake.DONE, CellHandshake.FAULT):
+            self.grip.publish(True)
+            if msg.state == CellHandshake.DONE and self._release:
+                threading.Thread(target=self.release_vacuum, daemon=True).start()
 
     def _confirm(self):
         ok, message = self._client.confirm_placement()
@@ -408,15 +419,28 @@ def _drill(args, graph, holes, poses_path, log_dir, geometry, request):
 
 
 def _serve_panel(graph, report_dir):
-    """``--hmi``: the graph and its operator panel until Ctrl-C (or a node's death)."""
+    """``--hmi``: the graph, its operator panel and the simulated cobot (it grips and lets go, the
+    panel confirms placement and releases) until Ctrl-C (or a node's death)."""
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    from .drill_cli import DrillClient
+
     try:
         url = graph.start_panel('--report-dir', str(report_dir))
     except RuntimeError as error:
         print(f'acme-cell: {error}', file=sys.stderr)
         return 3
-    print(f'acme-cell: operator panel at {url} (run jobs from it; Ctrl-C stops the cell)', flush=True)
-    while True:
-        time.sleep(1.0)
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    client = DrillClient(graph.namespace, node_name='cell')
+    try:
+        CellSimulator(client, release=False, confirm=False)
+        print(f'acme-cell: operator panel at {url} (run jobs from it; Ctrl-C stops the cell)', flush=True)
+        while True:
+            time.sleep(1.0)
+    finally:
+        client.close()
+        rclpy.try_shutdown()
 
 
 if __name__ == '__main__':

@@ -41,6 +41,7 @@ import acme_kinematics as ak
 from acme_common.cli import EXIT_BROKEN_PIPE, exits_quietly_on_closed_pipe, program_parser
 
 from .cad import load_cad_holes, load_placement
+from .job_start import check_new_job, unfinished_jobs
 from .journal import RESOLUTIONS, HoleJournal, JournalError, job_id_from_text
 from .poses import PosesFileError, format_number, load_poses, program_hash
 from .report import HoleRow, JobInfo, format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
@@ -83,19 +84,8 @@ def job_id_for(program, panel=None):
 
 def last_unfinished_job(journal_dir, program):
     """Id of the newest unfinished job of ``program`` in ``journal_dir``, or None."""
-    best = None
-    for path in Path(journal_dir).glob('*.jsonl'):
-        journal = HoleJournal(journal_dir, path.stem)
-        try:
-            journal.replay()
-        except JournalError:
-            continue
-        runs = journal.job.runs
-        if runs and runs[0].get('program') == program and not journal.job.finished:
-            stamp = runs[-1]['wall_time']
-            if best is None or stamp > best[0]:
-                best = (stamp, path.stem)
-    return best and best[1]
+    jobs = unfinished_jobs(journal_dir, program)
+    return jobs[0].job_id if jobs else None
 
 
 def operator_name():
@@ -449,6 +439,8 @@ def main(argv=None):
                                  else last_unfinished_job(settings.journal_dir, program))
         if job_id is None:
             raise ValueError(f'--resume: no unfinished job of program {program!r} in {settings.journal_dir}')
+        if not args.resume and not args.job_id:
+            check_new_job(settings.journal_dir, program, args.panel)   # never a new job by accident
         identity = dict(resume=args.resume, program=program, program_hash=program_hash(args.poses.read_bytes()),
                         panel_id=args.panel or '', operator=args.operator or operator_name())
     except (PosesFileError, ValueError, OSError) as error:

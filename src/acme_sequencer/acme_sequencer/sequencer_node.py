@@ -3,7 +3,7 @@
 Interfaces (relative to the graph's namespace, default ``/acme``):
   action  drill_sequence     acme_msgs/DrillSequence   one goal at a time; a second is rejected (and logged)
   service confirm_placement  std_srvs/Trigger             the operator / cell confirms ACME is placed
-  service release            std_srvs/Trigger             vacuum off after a job: the cobot may lift ACME
+  service release            std_srvs/Trigger             vacuum off after a job, once cobot_grip says closed
   topic   cell_handshake     acme_msgs/CellHandshake   transient-local; READY_FOR_PLACEMENT, ATTACHED,
                                                           DRILLING, DONE, RELEASED, FAULT
 Uses: kinematics/ipk_batch; the bridge's move_to, vacuum, drill, home and its state topics; jobs are
@@ -42,8 +42,10 @@ from acme_msgs.msg import (AvcTelemetry, CellHandshake, ClampForce, HoleResult a
 from acme_msgs.srv import BatchInverseKinematics
 
 from .action_client import LockedActionClient
+from .cobot_grip import GripWatch
 from .journal import HoleJournal
 from .planning import ActuatorSpeeds, retract_d1_m
+from .release import release_refusal
 from .poses import HolePose
 from .sequence import Event, Outcome, Phase, TaskSequence, TERMINAL_PHASES
 from .settings import SequencerSettings, software_version
@@ -185,6 +187,7 @@ class SequencerNode(Node):
                                   ('kinematics/ipk_batch', BatchInverseKinematics))}
         self.create_service(Trigger, 'confirm_placement', self.confirm_placement_callback, callback_group=work)
         self.create_service(Trigger, 'release', self.release_callback, callback_group=work)
+        self._grip = GripWatch(self, callback_group=state)   # the cell's cobot_grip: release needs it closed
         self._server = ActionServer(self, DrillSequence, 'drill_sequence', execute_callback=self.execute_callback,
                                     goal_callback=self.goal_callback, cancel_callback=self.cancel_callback,
                                     callback_group=MutuallyExclusiveCallbackGroup())
@@ -233,11 +236,13 @@ class SequencerNode(Node):
         return response
 
     def release_callback(self, request, response):
-        """Vacuum off once no job runs (the bridge refuses it while the nose is pressed): the cobot may lift ACME."""
+        """Vacuum off when :func:`acme_sequencer.release.release_refusal` allows it: the cobot may lift ACME."""
         sequence = self._sequence
-        if sequence is not None and sequence.phase not in TERMINAL_PHASES:
-            response.success = False
-            response.message = f'job {self._active_job!r} is running ({sequence.phase.value})'
+        running = sequence is not None and sequence.phase not in TERMINAL_PHASES
+        refusal = release_refusal(self._active_job if running else None, running and sequence.phase.value,
+                                  self._grip.latest(wait_for_closed_s=1.0))
+        if refusal:
+            response.success, response.message = False, f'release refused: {refusal}'
             return response
         try:
             self._call('vacuum', SetBool.Request(data=False))

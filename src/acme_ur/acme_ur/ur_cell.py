@@ -40,7 +40,10 @@ class UrClient:
         from std_msgs.msg import Bool
         from std_srvs.srv import Trigger
         from ur_dashboard_msgs.srv import Load
+        from ur_msgs.msg import IOStates
         from ur_msgs.srv import SetIO
+
+        from acme_sequencer.cobot_grip import GripPublisher
 
         base = '/' + namespace.strip('/')
         base = '' if base == '/' else base
@@ -55,6 +58,16 @@ class UrClient:
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
         node.create_subscription(Bool, f'{base}/io_and_status_controller/robot_program_running', self._on_running,
                                  latched)
+        # The gripper as the robot's tool I/O reports it goes to ACME's cobot_grip (release needs it closed).
+        self.grip = GripPublisher(node, f'UR tool digital output {GRIPPER_PIN - 16}')
+        node.create_subscription(IOStates, f'{base}/io_and_status_controller/io_states', self._on_io, 10)
+
+    def _on_io(self, msg):
+        closed = next((d.state for d in msg.digital_out_states if d.pin == GRIPPER_PIN), None)
+        if closed is not None:
+            with self._running:
+                self.grip.publish(bool(closed))
+                self._running.notify_all()
 
     def _on_running(self, msg):
         with self._running:
@@ -96,10 +109,15 @@ class UrClient:
                     raise RuntimeError(f'{name} did not finish within {timeout_s:g} s')
                 self._running.wait(min(remaining, 0.1))
 
-    def set_gripper(self, closed):
+    def set_gripper(self, closed, timeout_s=10.0):
+        """Set the gripper's tool output and wait until the robot's io_states report it."""
         request = self._types['SetIO'].Request(fun=1, pin=GRIPPER_PIN, state=1.0 if closed else 0.0)
         if not self._call(self._set_io, request).success:
             raise RuntimeError('set_io refused')
+        with self._running:
+            if not self._running.wait_for(lambda: self.grip.closed is closed, timeout_s):
+                raise RuntimeError(f'the gripper output did not read {"closed" if closed else "open"} '
+                                   f'within {timeout_s:g} s')
 
 
 def _wait_handshake(acme, states, timeout_s):

@@ -8,28 +8,32 @@ const JOG_ALIVE_MS = 100;         // a held jog key says so this often (the serv
 
 const $ = (id) => document.getElementById(id);
 const svgNS = 'http://www.w3.org/2000/svg';
-const clientId = sessionStorage.getItem('acme-client') || (crypto.randomUUID ? crypto.randomUUID()
-  : String(Math.random()).slice(2) + String(Date.now()));
-sessionStorage.setItem('acme-client', clientId);
+// This tab's identity: random, in memory only. A duplicated or reloaded tab is a new client (no control, no
+// role), which sessionStorage (copied into a duplicated tab) would not give. The access token is not here
+// at all: it travels in the HttpOnly cookie the first load set.
+const randomHex = (bytes) => Array.from(crypto.getRandomValues(new Uint8Array(bytes)),
+  (b) => b.toString(16).padStart(2, '0')).join('');
+const clientId = randomHex(16);
+const clientName = 'panel-' + randomHex(2);
 
 const panel = {
   stateCount: 0, socket: null, lastMessageAt: 0, attempts: 0, nextId: 1, pending: new Map(), state: null,
   holes: { holes: [], order: [], version: -1 }, preview: null, selectedProgram: null, pickedHole: null,
-  jog: null, jogTimer: null,
+  jog: null, jogTimer: null, dialog: null, askedBy: null, shownNotice: null, releaseReply: null,
 };
 
 // --- connection -------------------------------------------------------------------------------------------
 function connect() {
   const scheme = location.protocol === 'https:' ? 'wss' : 'ws';
-  const query = new URLSearchParams({ client: clientId, name: 'panel-' + clientId.slice(0, 4) });
-  const token = new URLSearchParams(location.search).get('token');
-  if (token) query.set('token', token);
+  const query = new URLSearchParams({ client: clientId, name: clientName });
   const socket = new WebSocket(`${scheme}://${location.host}/ws?${query}`);
   panel.socket = socket;
-  socket.onopen = () => { panel.attempts = 0; };
+  let opened = false;
+  socket.onopen = () => { opened = true; panel.attempts = 0; $('access-banner').hidden = true; };
   socket.onmessage = (event) => { panel.lastMessageAt = performance.now(); handle(JSON.parse(event.data)); };
   socket.onclose = () => {
     panel.socket = null;
+    if (!opened) checkAccess();
     for (const { reject } of panel.pending.values()) reject('connection lost');
     panel.pending.clear();
     stopJog(false);
@@ -50,6 +54,14 @@ function send(command, args = {}) {
 function command(name, args) {
   return send(name, args).then((reply) => { toast(reply.message, !reply.ok); return reply; },
     (reason) => { toast(`${name}: ${reason}`, true); return { ok: false, message: reason }; });
+}
+
+// A socket refused before it opened: a restarted panel has a new token (the old cookie no longer opens it).
+function checkAccess() {
+  fetch('/api/reports', { cache: 'no-store' }).then((r) => {
+    if (r.status === 403) r.text().then((text) => { setText('access-banner', `${text}. A restarted panel has a new ` +
+      'token: open the address it printed.'); $('access-banner').hidden = false; });
+  }).catch(() => {});
 }
 
 function handle(message) {
@@ -76,9 +88,15 @@ function renderState(s) {
   const access = s.access;
   document.body.classList.toggle('readonly', !access.in_control);
   $('control').classList.toggle('in-control', access.in_control);
-  setText('control', access.in_control ? 'In control' : access.controller ? `Take control (${access.controller})`
-    : 'Take control');
+  setText('control', access.in_control ? 'In control'
+    : access.waiting_for ? `Asked ${access.waiting_for} (${Math.ceil(access.request_left_s)} s)`
+    : access.controller ? `Take control (${access.controller})` : 'Take control');
   setText('role', access.role);
+  document.body.classList.toggle('engineer', access.role === 'engineer');
+  $('login').disabled = !access.pin_set;
+  $('pin').disabled = !access.pin_set;
+  $('pin-state').hidden = access.pin_set;
+  renderControlRequest(access);
   const handshake = s.handshake ? s.handshake.state : (s.sequencer ? 'IDLE' : 'NO SEQUENCER');
   setText('handshake', handshake);
   $('handshake').className = 'chip ' + ({ FAULT: 'bad', DONE: 'ok', RELEASED: 'ok', DRILLING: 'warn' }[handshake] || '');
@@ -117,6 +135,78 @@ function renderState(s) {
   renderPrograms(s.programs);
 }
 
+// The holder is asked before another client takes control; unanswered, control passes when the time is up.
+function renderControlRequest(access) {
+  if (access.notice && access.notice !== panel.shownNotice) toast(access.notice, true);
+  panel.shownNotice = access.notice;
+  if (access.asked_by && !panel.askedBy) {
+    panel.askedBy = access.asked_by;
+    ask(`${access.asked_by} asks for control. Hand it over?`, [['hand-over', 'Hand over'], ['keep', 'Keep control']])
+      .then((choice) => { if (choice) command('answer_control', { hand_over: choice === 'hand-over' }); });
+  }
+  if (panel.askedBy && !access.asked_by) { panel.askedBy = null; closeDialog('request-over'); }
+  if (access.asked_by) {
+    setText('dialog-note', `Control passes to ${access.asked_by} in ${Math.ceil(access.request_left_s)} s unless you keep it.`);
+  }
+}
+
+// A modal question; resolves with the chosen button's key (null when closed by something else).
+function ask(text, buttons, withInput = null) {
+  closeDialog(null);
+  setText('dialog-text', text);
+  setText('dialog-note', '');
+  const box = $('dialog-buttons');
+  box.textContent = '';
+  const input = $('dialog-input');
+  input.hidden = withInput === null;
+  if (withInput !== null) input.value = withInput;
+  return new Promise((resolve) => {
+    panel.dialog = resolve;
+    for (const [key, label] of buttons) {
+      const button = document.createElement('button');
+      button.className = 'cmd-any dialog-button';
+      button.dataset.choice = key;
+      button.textContent = label;
+      button.addEventListener('click', () => closeDialog(key));
+      box.appendChild(button);
+    }
+    $('dialog').hidden = false;
+    if (withInput !== null) { input.focus(); input.select(); }
+  });
+}
+
+function closeDialog(choice) {
+  const resolve = panel.dialog;
+  panel.dialog = null;
+  $('dialog').hidden = true;
+  if (resolve) resolve(choice);
+}
+
+// Start asks for the panel id (typed, or a scanner's keystrokes ending in Enter); a Start that meets an
+// unfinished job of this program and panel is refused by the server, and the page offers Resume.
+function startJob(resume) {
+  ask(resume ? 'Resume the job of panel:' : 'Panel id (type or scan):',
+    [['go', resume ? 'Resume' : 'Start'], ['cancel', 'Cancel']], $('panel-id').value).then((choice) => {
+    const panelId = $('dialog-input').value.trim();
+    if (choice !== 'go') return;
+    $('panel-id').value = panelId;
+    command('start', { panel_id: panelId, resume }).then((reply) => {
+      if (reply.data && reply.data.unfinished_job) {
+        ask(`${reply.message}`, [['resume', `Resume ${reply.data.unfinished_job}`], ['cancel', 'Cancel']])
+          .then((again) => { if (again === 'resume') command('start', { panel_id: reply.data.panel_id, resume: true }); });
+      }
+    });
+  });
+}
+
+// Release asks first; the sequencer refuses it (and says why) unless the cobot holds ACME.
+function releaseVacuum() {
+  ask('Vacuum off: ACME must be held by the cobot (gripper closed). Release?',
+    [['release', 'Release vacuum'], ['cancel', 'Cancel']]).then((choice) => {
+    if (choice === 'release') command('release', { confirmed: true }).then((reply) => { panel.releaseReply = reply; });
+  });
+}
+
 function renderRunButtons(s) {
   const job = s.job, running = job.status === 'running';
   const handshake = s.handshake ? s.handshake.state : '';
@@ -127,7 +217,9 @@ function renderRunButtons(s) {
   $('cancel').disabled = !running;
   $('release').disabled = running || handshake !== 'DONE';
   $('home').disabled = running;
-  const lines = [job.message, running ? `${job.phase} · hole ${job.hole_id || '-'}` : job.result].filter(Boolean);
+  const refused = panel.releaseReply && !panel.releaseReply.ok ? panel.releaseReply.message : '';
+  const lines = [job.message, running ? `${job.phase} · hole ${job.hole_id || '-'}` : job.result, refused]
+    .filter(Boolean);
   setText('run-message', lines.join(' — ') || 'Choose a program on the Job screen, then Start.');
 }
 
@@ -351,9 +443,7 @@ function showScreen(name) {
 }
 
 function upload(file) {
-  const token = new URLSearchParams(location.search).get('token');
   const query = new URLSearchParams({ client: clientId, name: file.name });
-  if (token) query.set('token', token);
   file.arrayBuffer().then((data) => fetch(`/api/upload?${query}`, { method: 'PUT', body: data }))
     .then((r) => r.json()).then((reply) => toast(reply.message, !reply.ok))
     .catch(() => toast('upload failed: no answer', true));
@@ -365,11 +455,12 @@ function wire() {
   $('stop-all').addEventListener('pointerdown', (event) => { event.preventDefault(); command('stop_all'); });
   $('stop-all').addEventListener('keydown', (event) => { if (event.key === 'Enter' || event.key === ' ') command('stop_all'); });
   $('control').addEventListener('click', () => command('take_control'));
-  $('start').addEventListener('click', () => command('start', { panel_id: $('panel-id').value }));
-  $('resume').addEventListener('click', () => command('start', { panel_id: $('panel-id').value, resume: true }));
+  $('start').addEventListener('click', () => startJob(false));
+  $('resume').addEventListener('click', () => startJob(true));
+  $('dialog-input').addEventListener('keydown', (event) => { if (event.key === 'Enter') closeDialog('go'); });
   $('confirm').addEventListener('click', () => command('confirm_placement'));
   $('cancel').addEventListener('click', () => command('cancel'));
-  $('release').addEventListener('click', () => command('release'));
+  $('release').addEventListener('click', releaseVacuum);
   $('home').addEventListener('click', () => command('home'));
   $('login').addEventListener('click', () => { command('login', { pin: $('pin').value }); $('pin').value = ''; });
   $('logout').addEventListener('click', () => command('logout'));
