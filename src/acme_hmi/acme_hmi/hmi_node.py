@@ -48,7 +48,8 @@ def load_panel_settings(path=None):
         if key not in _DEFAULTS:
             raise ValueError(f'{path}: hmi.{key}: unknown setting (known: {", ".join(_DEFAULTS)})')
         try:
-            values[key] = type(_DEFAULTS[key])(value)
+            # An empty YAML value of a text setting (`tls_key:`) is the empty text, not 'None'.
+            values[key] = '' if value is None and isinstance(_DEFAULTS[key], str) else type(_DEFAULTS[key])(value)
         except (TypeError, ValueError):
             raise ValueError(f'{path}: hmi.{key}: expected {type(_DEFAULTS[key]).__name__}, got {value!r}') from None
     for key in _POSITIVE:
