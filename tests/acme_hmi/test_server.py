@@ -224,12 +224,12 @@ def test_start_needs_the_panel_id_and_is_refused_while_its_job_is_unfinished(cli
         missing = command(ws, 'start', 3, panel_id='  ')
         assert not missing['ok'] and 'enter or scan the panel id' in missing['message']
         refused = command(ws, 'start', 4, panel_id='wing-7')
-        assert not refused['ok'] and refused['data'] == {'unfinished_job': f'{PROGRAM}--WING-7', 'panel_id': 'wing-7'}
+        assert not refused['ok'] and refused['data'] == {'unfinished_job': f'{PROGRAM}--WING-7', 'panel_id': 'WING-7'}
         assert f'job {PROGRAM}--WING-7' in refused['message'] and 'Resume continues it' in refused['message']
         assert graph.started == []
         assert command(ws, 'start', 5, panel_id='WING-8')['ok']          # another panel: a new job
-        assert command(ws, 'start', 6, panel_id='wing-7', resume=True)['ok']
-        assert graph.started == [(PROGRAM, 'WING-8', False), (PROGRAM, 'wing-7', True)]
+        assert command(ws, 'start', 6, panel_id=refused['data']['panel_id'], resume=True)['ok']
+        assert graph.started == [(PROGRAM, 'WING-8', False), (PROGRAM, 'WING-7', True)]
 
 
 def test_a_tab_must_bring_an_unguessable_id(client):

@@ -241,7 +241,8 @@ class Panel:
             try:
                 check_new_job(journal_dir, self.preview.program, panel_id)
             except UnfinishedJobError as error:
-                return False, str(error), {'unfinished_job': error.job.job_id, 'panel_id': panel_id}
+                # Resume names the job as it was started (the panel id as first given).
+                return False, str(error), {'unfinished_job': error.job.job_id, 'panel_id': error.job.panel_id}
         return self.link.start_job(self.preview, panel_id, self.job_request(), self.desk.label(client_id),
                                    bool(resume))
 
