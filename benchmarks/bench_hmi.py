@@ -16,6 +16,7 @@ Prints each trial, the median and the worst, the push rate seen by the page, the
 import argparse
 import json
 import statistics
+import subprocess
 import sys
 import tempfile
 import threading
@@ -92,7 +93,11 @@ def main(argv=None):
     (work / 'programs').mkdir()
     (work / 'programs' / 'one_hole.txt').write_text('H1 231.900 260.470 -27.750 0 0\n')
     (work / 'hmi.yaml').write_text(f'hmi:\n  programs_dir: {work}/programs\n  upload_dir: {work}/uploads\n'
-                                   f'  report_dir: {work}/runs\n  command_log: {work}/runs/commands.jsonl\n')
+                                   f'  report_dir: {work}/runs\n  command_log: {work}/runs/commands.jsonl\n'
+                                   f'  pin_file: {work}/hmi-pin.json\n  url_file: ""\n')
+    # No PIN ships: the benchmark's engineer sets one, as acme-hmi --set-pin does on a machine.
+    subprocess.run([sys.executable, '-m', 'acme_hmi.hmi_node', '--config', str(work / 'hmi.yaml'), '--set-pin'],
+                   input='2468\n', text=True, check=True, capture_output=True)
     namespace = f'/acme_b{uuid.uuid4().hex[:6]}'
     graph = GraphProcesses(namespace, args.speed, str(work / 'journal'), log_dir=str(work)).start()
     rclpy.init()
@@ -160,6 +165,7 @@ def main(argv=None):
             tab('run')
             until(lambda d: d.find_element('id', 'start').is_enabled())
             driver.find_element('id', 'start').click()
+            until(lambda d: d.find_elements('css selector', '#dialog-buttons button[data-choice="go"]'))[0].click()
             until(lambda d: d.find_element('id', 'confirm').is_enabled())
             driver.find_element('id', 'confirm').click()
             WebDriverWait(driver, 120, poll_frequency=0.02).until(lambda d: watch.tool and watch.tool[-1][1].drill_on)

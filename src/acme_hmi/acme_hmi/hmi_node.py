@@ -27,7 +27,7 @@ _DEFAULTS = {'host': '127.0.0.1', 'port': 8080, 'programs_dir': 'samples', 'uplo
              'upload_max_bytes': 1 << 20, 'report_dir': 'runs', 'command_log': 'runs/hmi-commands.jsonl',
              'pin_file': '~/.config/acme/hmi-pin.json', 'pin_max_tries': 5, 'pin_throttle_s': 1.0,
              'pin_lockout_s': 300.0, 'engineer_idle_s': 300.0, 'takeover_timeout_s': 15.0,
-             'url_file': '~/.local/state/acme/hmi-url', 'server_names': '', 'tls_certificate': '', 'tls_key': '',
+             'url_file': '~/.local/state/acme/hmi-{port}.url', 'server_names': '', 'tls_certificate': '', 'tls_key': '',
              'push_rate_hz': 15.0, 'stale_after_s': 1.0, 'jog_deadman_s': 0.5, 'jog_speed_scale': 0.25}
 _POSITIVE = ('push_rate_hz', 'stale_after_s', 'jog_deadman_s', 'upload_max_bytes', 'pin_max_tries', 'pin_lockout_s',
              'engineer_idle_s', 'takeover_timeout_s')
@@ -177,7 +177,7 @@ def _serve(args, settings, listener, host, token, pin_file):
         shown = socket.gethostname() if served.wildcard else host
         url = f'{served.url(shown)}?token={token}'
         if settings['url_file']:
-            url_file = _write_url_file(settings['url_file'], url)
+            url_file = _write_url_file(settings['url_file'].replace('{port}', str(port)), url)
         print(f'acme-hmi: panel of {link.namespace} at {url}', flush=True)
         tls_files = {'ssl_certfile': os.path.expanduser(settings['tls_certificate']),
                      'ssl_keyfile': os.path.expanduser(settings['tls_key'])} if tls else {}

@@ -20,7 +20,8 @@ that the bridge's own safe stop, drill off and Z retracted, is the last word); a
 the others and ends ``acme-cell`` with status 4, naming the child and its log.
 
 ``acme-cell --hmi`` starts the graph and the operator panel (``acme-hmi``, package acme_hmi) and prints
-the panel's URL; the jobs then come from the panel (placement confirmed there) until Ctrl-C.
+the panel's URL (with its access token); the jobs then come from the panel (placement confirmed and the
+vacuum released there) until Ctrl-C, the simulated cobot gripping and letting go on the handshake.
 """
 import math
 import os

@@ -9,8 +9,8 @@ program below against them, through the same interfaces a real UR driver offers:
         ACME drill_holes(panel)  -> READY_FOR_PLACEMENT -> confirm_placement
         ACME ATTACHED            -> UR set_io(tool out 0 off: gripper open), compliant.urp
         ACME drills the panel    -> DONE (or FAULT: drill off, Z retracted, vacuum on)
-        UR   grip_acme.urp, set_io(tool out 0 on: gripper closed)
-        ACME release             -> RELEASED (vacuum off)
+        UR   grip_acme.urp, set_io(tool out 0 on: gripper closed), seen in io_states -> ACME cobot_grip closed
+        ACME release             -> RELEASED (vacuum off; refused while cobot_grip is open)
         UR   lift_acme.urp; next panel (after a fault: the cell stops, the panel is reported)
 
 ``--fault-on-second`` injects a suction seal loss on the second panel while it drills: ACME makes
