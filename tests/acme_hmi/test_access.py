@@ -114,11 +114,17 @@ def test_jog_and_settings_need_the_engineer_pin(pin_file, clock):
         desk.check('a', 'settings')
 
 
-def test_the_engineer_role_ends_after_the_idle_time(pin_file, clock):
+def engineer_at_desk(pin_file, clock):
+    """A desk whose client 'a' is in control and engineer (idle time 60 s)."""
     desk = desk_of(pin_file, clock, engineer_idle_s=60.0)
     desk.connect('a')
     desk.take_control('a')
     desk.login('a', '1234')
+    return desk
+
+
+def test_the_engineer_role_ends_after_the_idle_time(pin_file, clock):
+    desk = engineer_at_desk(pin_file, clock)
     clock.now += 59.0
     desk.check('a', 'jog_start')                       # a command is activity: the idle time starts again
     clock.now += 59.0
@@ -130,10 +136,7 @@ def test_the_engineer_role_ends_after_the_idle_time(pin_file, clock):
 
 
 def test_an_idle_engineer_is_told_the_session_ended(pin_file, clock):
-    desk = desk_of(pin_file, clock, engineer_idle_s=60.0)
-    desk.connect('a')
-    desk.take_control('a')
-    desk.login('a', '1234')
+    desk = engineer_at_desk(pin_file, clock)
     clock.now += 61.0
     with pytest.raises(AccessError, match='engineer session ended after 60 s idle'):
         desk.check('a', 'settings')

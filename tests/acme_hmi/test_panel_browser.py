@@ -471,11 +471,11 @@ def test_stop_all_while_home_runs_stops_the_carriage_before_home(browser, cell):
         browser.execute_script('const s = document.getElementById("jog-speed"); s.value = 100;')
         for axis, direction in (('x', 1), ('y', -1)):
             key = browser.find_element('css selector', f'.jog[data-axis="{axis}"][data-dir="{direction}"]')
+            start = state(browser)['joints'][f'{axis}_mm']        # before the press: at x10 a jog is quick
             ActionChains(browser).click_and_hold(key).perform()
-            start = state(browser)['joints'][f'{axis}_mm']
             moved = lambda d: abs(state(d)['joints'][f'{axis}_mm'] - start)   # noqa: E731
             wait(browser, lambda d: moved(d) > 25.0 or (moved(d) > 1.0 and not state(d)['joints']['moving']),
-                 60, f'{axis} did not jog')
+                 60, f'{axis} did not jog: {browser.find_element("id", "toast").get_attribute("textContent")}')
             ActionChains(browser).release(key).perform()
             wait(browser, lambda d: not state(d)['joints']['moving'], 60)
         show(browser, 'run')
