@@ -185,6 +185,16 @@ def reply_to(driver, element_id, *choices):
                 message=f'no reply to {element_id}')
 
 
+def back_to(driver, tab):
+    """Close the current tab and bring the panel's ``tab`` to the front again: a background tab's timers are
+    throttled to 1 Hz, which a held jog's 100 ms jog_alive (the server's 0.5 s dead-man) cannot live with."""
+    driver.close()
+    driver.switch_to.window(tab)
+    driver.execute_cdp_cmd('Page.bringToFront', {})
+    wait(driver, lambda d: d.execute_script('return document.visibilityState') == 'visible', 30,
+         'the panel tab stayed in the background')
+
+
 def log_entries(cell):
     path = cell['workdir'] / 'runs' / 'commands.jsonl'
     return [json.loads(line) for line in path.read_text().splitlines()] if path.exists() else []
@@ -257,8 +267,7 @@ def test_a_page_of_another_origin_cannot_take_control_or_command_anything(browse
                       message='the hostile page never finished')
         assert result['opened'] is False and result['img'] == 'refused', result
     finally:
-        browser.close()
-        browser.switch_to.window(panel_tab)
+        back_to(browser, panel_tab)
     assert state(browser)['access']['in_control']          # the panel's own tab kept control
     assert not (cell['workdir'] / 'uploads').exists()
     assert not [e for e in log_entries(cell) if e['who'].startswith('x ') or e['command'] in ('release', 'home')]
@@ -275,8 +284,7 @@ def test_a_duplicated_tab_does_not_inherit_control(browser):
         access = state(browser)['access']
         assert not access['in_control'] and access['role'] == 'operator' and access['controller'], access
     finally:
-        browser.close()
-        browser.switch_to.window(panel_tab)
+        back_to(browser, panel_tab)
     assert state(browser)['access']['in_control']
 
 

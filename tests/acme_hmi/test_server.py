@@ -180,12 +180,12 @@ def test_taking_control_asks_the_holder_over_the_socket(client):
 def test_stop_all_is_answered_while_blocking_commands_fill_every_worker(client, graph):
     with socket_of(client, 'pi') as ws:
         command(ws, 'take_control', 1)
-        for request_id in range(100, 141):       # more homes than any worker pool has threads
+        for request_id in range(100, 200):       # more homes than any worker pool has threads (anyio's: 40)
             ws.send_json({'type': 'command', 'id': request_id, 'command': 'home', 'args': {}})
         reply = command(ws, 'stop_all', 2)
         assert reply['ok'] and reply['message'].startswith('stopped') and not graph.home_done.is_set()
         graph.home_done.set()
-        homed = until(ws, lambda m: m['type'] == 'reply' and m['id'] == 140)
+        homed = until(ws, lambda m: m['type'] == 'reply' and m['id'] == 199)
         assert homed['message'] == 'homed'
 
 
