@@ -126,4 +126,5 @@ def test_resume_shows_the_job_and_a_closed_stdin_does_not_agree(shop, monkeypatc
 def test_dry_run_of_an_existing_job_without_resume_is_refused(shop, capsys):
     _journal_with(shop.parent / 'journal', 'wing_rib--SN-1')
     assert drill_main(['--poses', str(shop), '--panel', 'SN-1', '--dry-run']) == 2
-    assert 'continue it with acme-drill --resume' in capsys.readouterr().out
+    # Refused before planning: the panel's job is unfinished (acme_sequencer.job_start), named with its resume.
+    assert 'is unfinished: Resume continues it (acme-drill --resume --job-id wing_rib--SN-1)' in capsys.readouterr().err
