@@ -41,6 +41,7 @@ from acme_common.cli import exits_quietly_on_closed_pipe, program_parser
 from .cad import load_cad_holes, load_placement
 from .drill_client import DRILL_EXIT_CODES, EXIT_CANCELLED, EXIT_INPUT, EXIT_NO_SEQUENCER, EXIT_OK, DrillClient
 from .job_naming import job_id_for, last_unfinished_job, operator_name, program_name
+from .job_start import check_new_job
 from .journal import RESOLUTIONS, HoleJournal, JournalError
 from .poses import PosesFileError, format_number, load_poses, program_hash
 from .report import format_hole_table, mean_hole_cycle_s, phase_breakdown, write_report
@@ -182,6 +183,8 @@ def main(argv=None):
                                  else last_unfinished_job(settings.journal_dir, program))
         if job_id is None:
             raise ValueError(f'--resume: no unfinished job of program {program!r} in {settings.journal_dir}')
+        if not args.resume and not args.job_id:
+            check_new_job(settings.journal_dir, program, args.panel)   # never a new job by accident
         identity = dict(resume=args.resume, program=program, program_hash=program_hash(args.poses.read_bytes()),
                         panel_id=args.panel or '', operator=args.operator or operator_name())
     except (PosesFileError, ValueError, OSError) as error:

@@ -9,7 +9,8 @@ import time
 import uuid
 from pathlib import Path
 
-from .journal import HoleJournal, JournalError, job_id_from_text
+from .job_start import unfinished_jobs
+from .journal import job_id_from_text
 
 __all__ = ['program_name', 'job_id_for', 'last_unfinished_job', 'operator_name']
 
@@ -28,19 +29,8 @@ def job_id_for(program, panel=None):
 
 def last_unfinished_job(journal_dir, program):
     """Id of the newest unfinished job of ``program`` in ``journal_dir``, or None."""
-    best = None
-    for path in Path(journal_dir).glob('*.jsonl'):
-        journal = HoleJournal(journal_dir, path.stem)
-        try:
-            journal.replay()
-        except JournalError:
-            continue
-        runs = journal.job.runs
-        if runs and runs[0].get('program') == program and not journal.job.finished:
-            stamp = runs[-1]['wall_time']
-            if best is None or stamp > best[0]:
-                best = (stamp, path.stem)
-    return best and best[1]
+    jobs = unfinished_jobs(journal_dir, program)
+    return jobs[0].job_id if jobs else None
 
 
 def operator_name():

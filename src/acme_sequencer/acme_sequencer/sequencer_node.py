@@ -3,7 +3,7 @@
 Interfaces (relative to the graph's namespace, default ``/acme``):
   action  drill_sequence     acme_msgs/DrillSequence   one goal at a time; a second is rejected (and logged)
   service confirm_placement  std_srvs/Trigger             the operator / cell confirms ACME is placed
-  service release            std_srvs/Trigger             vacuum off after a job: the cobot may lift ACME
+  service release            std_srvs/Trigger             vacuum off after a job, once cobot_grip says closed
   topic   cell_handshake     acme_msgs/CellHandshake   transient-local; READY_FOR_PLACEMENT, ATTACHED,
                                                           DRILLING, DONE, RELEASED, FAULT
 Uses: kinematics/ipk_batch; the bridge's move_to, drill, vacuum, drill (off), home and its state topics
@@ -36,8 +36,10 @@ from acme_common.joints import TILT_A, TILT_B
 from acme_msgs.msg import CellHandshake, HoleResult as HoleResultMsg
 from acme_msgs.srv import BatchInverseKinematics
 
+from .cobot_grip import GripWatch
 from .job_runner import BridgeLostError, CommandRefusedError, JobGoal, JobRunner
 from .planning import ActuatorSpeeds
+from .release import release_refusal
 from .poses import HolePose
 from .ros_port import RosPort
 from .sequence import Phase, TERMINAL_PHASES
@@ -76,6 +78,7 @@ class SequencerNode(Node):
         work = ReentrantCallbackGroup()
         self.create_service(Trigger, 'confirm_placement', self.confirm_placement_callback, callback_group=work)
         self.create_service(Trigger, 'release', self.release_callback, callback_group=work)
+        self._grip = GripWatch(self, callback_group=MutuallyExclusiveCallbackGroup())   # release needs it closed
         self._server = ActionServer(self, DrillSequence, 'drill_sequence', execute_callback=self.execute_callback,
                                     goal_callback=self.goal_callback, cancel_callback=self.cancel_callback,
                                     callback_group=MutuallyExclusiveCallbackGroup())
@@ -119,10 +122,13 @@ class SequencerNode(Node):
         return response
 
     def release_callback(self, request, response):
-        """Vacuum off once no job runs (the bridge refuses it while the nose is pressed): the cobot may lift ACME."""
-        if self.runner.running:
-            response.success = False
-            response.message = f'job {self._active_job!r} is running ({self.runner.sequence.phase.value})'
+        """Vacuum off when :func:`acme_sequencer.release.release_refusal` allows it: the cobot may lift ACME."""
+        running = self.runner.running
+        refusal = release_refusal(self._active_job if running else None,
+                                  running and self.runner.sequence.phase.value,
+                                  self._grip.latest(wait_for_closed_s=1.0))
+        if refusal:
+            response.success, response.message = False, f'release refused: {refusal}'
             return response
         try:
             self.port.set_vacuum(False)
