@@ -41,14 +41,15 @@ def test_the_package_installs_its_own_config_files(package):
 
 
 @pytest.mark.parametrize('name', CONFIG)
-def test_an_installed_program_finds_it_in_its_package_share(name, tmp_path):
-    """From a folder with no config/ (no checkout), a venv install finds the share's copy."""
+def test_a_program_of_the_venv_finds_it_from_any_folder(name, tmp_path):
+    """From a folder with no config/, the venv's editable install finds it in its package's folder (an install
+    from the ament index finds the share's copy: test_colcon_install.py)."""
     env = {k: v for k, v in os.environ.items() if k != 'ACME_CONFIG_DIR'}
     run = subprocess.run([sys.executable, '-c', f'from acme_common.config_files import find_config; '
                           f'print(find_config({name!r}))'], cwd=tmp_path, env=env, capture_output=True, text=True,
                          timeout=60)
     assert run.returncode == 0, run.stderr
-    assert Path(run.stdout.strip()) == Path(sys.prefix, 'share', CONFIG_PACKAGES[name], 'config', name).resolve()
+    assert Path(run.stdout.strip()) == ROOT / 'src' / CONFIG_PACKAGES[name] / 'config' / name
 
 
 def test_a_file_no_package_installs_is_refused_naming_where_it_looked(tmp_path, monkeypatch):

@@ -6,8 +6,10 @@ installed program finds its defaults without a checkout and a release build of o
 nothing outside it. A checkout's ``config/`` holds a link to each. Search order:
 ``$ACME_CONFIG_DIR``, ``./config`` (a checkout's root, so edits there count at once), the owning
 package's installed share (through the ament index prefixes on a ROS install, else this
-interpreter's prefix). Programs log the path they used.
+interpreter's prefix), the owning package's own folder (an editable install, as ``make`` does:
+pip installs no data files for those). Programs log the path they used.
 """
+import importlib.util
 import os
 import pathlib
 import sys
@@ -38,11 +40,21 @@ def installed_config_dir(package):
     return None
 
 
+def _source_config_dir(package):
+    """``config`` beside the package's module folder (``src/<package>/config`` of an editable install), or None."""
+    spec = importlib.util.find_spec(package)
+    if spec is None or spec.origin is None:
+        return None
+    candidate = pathlib.Path(spec.origin).resolve().parents[1] / 'config'
+    return candidate if candidate.is_dir() else None
+
+
 def find_config(name):
     """Path of config file ``name`` (e.g. ``'bridge.yaml'``); FileNotFoundError lists where it looked."""
     package = CONFIG_PACKAGES.get(name)
     searched = []
-    for directory in (os.environ.get('ACME_CONFIG_DIR'), 'config', package and installed_config_dir(package)):
+    for directory in (os.environ.get('ACME_CONFIG_DIR'), 'config', package and installed_config_dir(package),
+                      package and _source_config_dir(package)):
         if not directory:
             continue
         candidate = pathlib.Path(directory, name).resolve()
