@@ -13,6 +13,7 @@ import pytest
 
 import acme_kinematics as ak
 from acme_hw_bridge.backend import FaultInjection, FaultKind
+from acme_hw_bridge.outcomes import DrillError
 from acme_sequencer.direct_port import DirectPort
 from acme_sequencer.job_runner import Handshake, JobGoal, JobRunner
 from acme_sequencer.journal import HoleJournal, Resume
@@ -278,18 +279,23 @@ def test_the_feed_sensor_ends_drilling(tmp_path):
     # The sim's auto-feed needs 5 s for the 32 mm stroke: the hole ends at the sensor, not after 1 s.
     assert report.holes[0].drill_time_s >= 4.9 and report.holes[0].details['feed_end_reached']
 
-def test_air_below_the_board_minimum_fails_the_hole_as_not_drilled(cell):
-    """Issue 20: the board keeps the drill valve closed below 620 kPa: the hole is FAILED "air pressure",
-    its measured on-time 0, and the journal says the drill never came on."""
-    cell.inject('air_low', magnitude=600e3)
-    cell.port.wait(lambda: False, 0.1)
-    if not math.isfinite(cell.port.control.state.tool.air_pressure_pa):
-        pytest.skip('the sim does not model the supply air yet (issue 20: the firmware core in the sim)')
+def test_air_dropping_below_the_board_minimum_mid_job_fails_the_next_hole_as_not_drilled(cell):
+    """Issue 20: supply air drops to 600 kPa after the first hole (the board's minimum is 620 kPa): the next
+    hole is FAILED "air pressure" with a measured on-time of 0, and the journal says it was not drilled."""
+    def drop_air(phase, index):
+        if phase is Phase.RETRACTING and not cell.port.control.state.tool.air_pressure_pa < 620e3:
+            cell.inject('air_low', magnitude=600e3)
+    cell.on_phase = drop_air
     report = cell.drill(GRID[13:15], placement_confirmed=True)
-    failed = report.holes[0]
-    assert failed.outcome is Outcome.FAILED and failed.error is HoleError.DRILL_FAILED
-    assert 'air pressure' in failed.reason and failed.drill_time_s == 0.0
-    assert failed.codes.drill_inhibit == 5     # ToolState.INHIBIT_AIR
-    record = HoleJournal(cell.settings.journal_dir, 'job-1').replay()[failed.hole_id]
+    drilled = [hole for hole in report.holes if hole.outcome is Outcome.DRILLED]
+    failed = [hole for hole in report.holes if hole.outcome is Outcome.FAILED]
+    assert len(drilled) == 1 and len(failed) == 1, report.holes
+    hole = failed[0]
+    assert hole.error is HoleError.DRILL_FAILED and 'air pressure' in hole.reason and hole.drill_time_s == 0.0
+    # The host refuses first (it reads the air and holds the board's minimum), else the board keeps the valve shut.
+    assert hole.codes.drill_error in (DrillError.INTERLOCK, DrillError.VALVE_NOT_OPENED)
+    if hole.codes.drill_error is DrillError.VALVE_NOT_OPENED:
+        assert hole.codes.drill_inhibit == 5     # ToolState.INHIBIT_AIR
+    record = HoleJournal(cell.settings.journal_dir, 'job-1').replay()[hole.hole_id]
     assert not record.drill_on and record.state == 'FAILED'
     assert cell.safe()
