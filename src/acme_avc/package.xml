@@ -8,7 +8,6 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>acme_msgs</exec_depend>
   <exec_depend>acme_common</exec_depend>
   <exec_depend>acme_kinematics</exec_depend>
@@ -19,6 +18,7 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-cffi</exec_depend>
   <exec_depend>acme_description</exec_depend>
   <!-- python-control (pip: control) has no rosdep key: README.md says to pip install it. -->
 

@@ -7,6 +7,7 @@
   <maintainer email="maintainers@acme-cell.example.org">ACME cell maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>acme_msgs</exec_depend>
   <exec_depend>acme_common</exec_depend>

@@ -24,7 +24,7 @@ INTERFACE_PACKAGES = sorted(set(PACKAGES) - set(PYTHON_PACKAGES))
 #: Python modules that are not ROS packages -> their rosdep key.
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'serial': 'python3-serial', 'scipy': 'python3-scipy',
                'matplotlib': 'python3-matplotlib', 'tqdm': 'python3-tqdm', 'uvicorn': 'python3-uvicorn',
-               'websockets': 'python3-websockets', 'selenium': 'python3-selenium'}
+               'websockets': 'python3-websockets', 'selenium': 'python3-selenium', 'cffi': 'python3-cffi'}
 #: Python modules with no rosdep key (none in the snapshot) -> the pip distribution the package's README names.
 PIP_ONLY = {'control': 'control', 'mcap': 'mcap', 'starlette': 'starlette', 'anyio': 'anyio'}
 #: Modules of a package used only by the tests and benchmarks: what they import is a test_depend.
