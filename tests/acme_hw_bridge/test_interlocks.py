@@ -137,8 +137,9 @@ def test_drill_refused_without_attachment_or_clamp(locks, changes, match):
     locks.check_drill(state, False)    # off is always allowed
 
 
-def test_drill_refused_below_the_boards_air_minimum_and_never_by_a_lower_setting():
-    locks = Interlocks(InterlockConfig(min_air_pressure_pa=100e3), load_cell_rate_hz=80.0)
+def test_drill_refused_below_the_boards_air_minimum_and_never_by_a_lower_setting(locks):
+    with pytest.raises(ValueError, match="min_air_pressure_pa: expected >= 620000"):
+        InterlockConfig(min_air_pressure_pa=100e3)          # no setting goes below the board's own floor
     state = clamped(locks)
     low_air = replace(state, tool=replace(state.tool, air_pressure_pa=600e3))
     with pytest.raises(CommandRefusedError, match='air pressure 600 kPa below the minimum 620 kPa'):
