@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from acme_msgs.msg import CellHandshake
+from acme_sequencer.cobot_grip import GripPublisher
 from acme_sequencer.commander import AcmeCommander, TaskResult
 from acme_sequencer.poses import HolePose, load_poses
 from acme_sequencer.sequence import Outcome
@@ -47,6 +48,9 @@ def test_a_job_runs_without_blocking_and_placement_is_confirmed_on_the_handshake
     assert {'awaiting_placement', 'clamping', 'drilling'} <= set(phases)
     assert commander.get_feedback() is not None
     assert CellHandshake.DONE in commander.handshakes
+    ok, message = commander.release()
+    assert not ok and 'cobot_grip' in message      # no cobot holds ACME yet: the vacuum stays on
+    GripPublisher(commander.node, 'test cobot').publish(True)
     ok, message = commander.release()
     assert ok, message
 
