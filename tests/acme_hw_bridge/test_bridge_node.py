@@ -432,7 +432,8 @@ def _assert_made_safe_and_latched(graph, named, since, tool_state_published=True
 
     def safe():
         truth = machine.ground_truth()
-        return not truth.tool.drill_on and min(truth.z_actuators.position_m) >= D1_MAX_M - 0.0021
+        return not truth.tool.drill_on and min(truth.z_actuators.position_m) >= D1_MAX_M - 0.0021 \
+            and abs(truth.joints.velocity[0]) < 1e-4     # retracted and still: a drill is judged on its interlocks
     graph.wait_for(safe, 'drill off and Z retracted')
     assert machine.ground_truth().vacuum.valve_open        # ACME stays on the panel
     if tool_state_published:

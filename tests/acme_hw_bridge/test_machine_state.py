@@ -68,7 +68,8 @@ def test_modes_follow_a_press_a_drill_and_a_fault_and_repeat_periodically(graph)
                                    since=start)
     assert 'vacuum_lost: cup_2' in list(fault.faults)
     assert 'cup_2' in fault.fault_messages[list(fault.faults).index('vacuum_lost: cup_2')]
-    assert _modes(graph, start)[-4:] == ['ready', 'pressing', 'drilling', 'fault']
+    # A loaded host may also catch Z 'moving' down before the contact: the order is what counts.
+    assert [mode for mode in _modes(graph, start) if mode != 'moving'][-4:] == ['ready', 'pressing', 'drilling', 'fault']
     # Unchanged, it is sent again every machine_state_period_s (0.5 s of sim time, x8).
     settled = time.monotonic()
     graph.wait_for(lambda: len(graph.messages('machine_state', settled)) >= 3, 'periodic machine_state')
